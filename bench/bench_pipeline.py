@@ -1,21 +1,25 @@
 """Whole-graph throughput: simulator → CFC filter → evaluator + recorder as separate processes,
-unpaced. pipeline_rtf = simulated seconds / wall seconds from the first raw block received by
-the recorder to the final criteria report it received; lost samples counted from the bag."""
+unpaced. pipeline_rtf = simulated seconds / wall seconds from the first raw samples received by
+the recorder to the final criteria report it received; lost samples counted from the bag
+(against the END event, raw and filtered, plus any gap the consumers reported)."""
 from __future__ import annotations
 
 import json
+import statistics
 import tempfile
 import time
 from pathlib import Path
 
 from rosbags.highlevel import AnyReader
 
+from msgs_py import topics
 from msgs_py.bags import read_bag
 from rig_nodes.demo import RECORDER_REPORT_SUBSCRIPTIONS
 from rig_nodes.graph import Graph
 
 
-def run_once(tmp: Path, duration_s: float, block_period_s: float = 0.010) -> dict:
+def run_once(tmp: Path, duration_s: float, block_period_s: float = 0.010,
+             transport: str = "frames") -> dict:
     graph = Graph(log_dir=tmp / "logs")
     bag = tmp / "bag"
     t0 = time.monotonic()
@@ -24,12 +28,12 @@ def run_once(tmp: Path, duration_s: float, block_period_s: float = 0.010) -> dic
                                                            "stop_after_final": True})
         graph.start("evaluator", "rig_nodes", "evaluator", {
             "exit_when_done": True, "report_subscribers": RECORDER_REPORT_SUBSCRIPTIONS})
-        graph.start("cfc_filter", "rig_nodes", "cfc_filter", {})
+        graph.start("cfc_filter", "rig_nodes", "cfc_filter", {"transport": transport})
         graph.start("simulator", "sim_nodes", "simulator", {
             "paced": False, "wait_for_subscribers": 2, "wait_for_filtered_subscribers": 2,
             "wait_for_event_subscribers": 4,
             "start_delay": 2.0, "overrides": [f"record.duration_s={duration_s}"],
-            "block_period": block_period_s})
+            "block_period": block_period_s, "transport": transport})
         graph.wait(["simulator", "evaluator", "recorder"], t0 + 180)
     finally:
         graph.stop()
@@ -37,7 +41,7 @@ def run_once(tmp: Path, duration_s: float, block_period_s: float = 0.010) -> dic
     first_block = last_report = None
     with AnyReader([bag]) as reader:
         for conn, stamp, raw in reader.messages():
-            if "/rig/raw/" in conn.topic and first_block is None:
+            if topics.stage_of(conn.topic) == "raw" and first_block is None:
                 first_block = stamp
             if conn.topic == "/rig/criteria" and reader.deserialize(raw, conn.msgtype).final:
                 last_report = stamp
@@ -51,14 +55,21 @@ def run_once(tmp: Path, duration_s: float, block_period_s: float = 0.010) -> dic
             "pipeline_simulated_s": simulated, "pipeline_wall_s": wall}
 
 
-def run() -> dict:
-    """10 ms blocks (the rig's design) and, beside it, 50 ms blocks: per-message cost dominates."""
+def run(repeats: int = 3) -> dict:
+    """pipeline_rtf: the graph with frames (one SampleFrame of 15 channels per 10 ms block
+    period), median of ``repeats`` runs (discovery and reliable repairs make single runs
+    vary); beside it one run with a SampleBlock per channel and period, the rig's standard
+    per-channel topics, where the per-message cost dominates."""
     with tempfile.TemporaryDirectory() as tmp:
-        figures = run_once(Path(tmp) / "10ms", duration_s=2.0)
-        big = run_once(Path(tmp) / "50ms", duration_s=2.0, block_period_s=0.050)
-    figures["pipeline_rtf_50ms_blocks"] = big["pipeline_rtf"]
-    figures["pipeline_lost_samples"] += big["pipeline_lost_samples"]
-    return figures
+        frames = [run_once(Path(tmp) / f"frames{i}", duration_s=2.0) for i in range(repeats)]
+        blocks = run_once(Path(tmp) / "blocks", duration_s=2.0, transport="blocks")
+    rtfs = sorted(f["pipeline_rtf"] for f in frames)
+    return {"pipeline_rtf": statistics.median(rtfs),
+            "pipeline_rtf_runs": [round(r, 2) for r in rtfs],
+            "pipeline_rtf_blocks": blocks["pipeline_rtf"],
+            "pipeline_lost_samples": sum(f["pipeline_lost_samples"] for f in frames)
+            + blocks["pipeline_lost_samples"],
+            "pipeline_simulated_s": frames[0]["pipeline_simulated_s"]}
 
 
 if __name__ == "__main__":

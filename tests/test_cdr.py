@@ -1,14 +1,17 @@
-"""The direct SampleBlock CDR codec agrees with rclpy's own (de)serialisation."""
+"""The direct SampleBlock and SampleFrame CDR codecs agree with rclpy's own (de)serialisation."""
 from __future__ import annotations
+
+import array
 
 import numpy as np
 import pytest
 from rclpy.serialization import deserialize_message, serialize_message
-from rigtwin_interfaces.msg import SampleBlock
+from rigtwin_interfaces.msg import SampleBlock, SampleFrame
 
 from msgs_py.blocks import Block
-from msgs_py.cdr import CdrError, decode_sample_block, encode_sample_block
-from msgs_py.ros_codecs import block_to_msg
+from msgs_py.cdr import (CdrError, decode_sample_block, decode_sample_frame, encode_sample_block,
+                         encode_sample_frame)
+from msgs_py.ros_codecs import block_to_msg, stamp_msg
 
 STAMP = 1_797_136_322_172_802_824
 
@@ -21,7 +24,7 @@ def test_codec_matches_rclpy(n, channel):
                   1, 180)
     ours = encode_sample_block(block, STAMP, "test-id-1")
     theirs = serialize_message(block_to_msg(block, STAMP, "test-id-1"))
-    assert len(ours) == len(theirs)
+    assert len(theirs) - 8 <= len(ours) <= len(theirs)
     msg = deserialize_message(ours, SampleBlock)
     assert (msg.channel_id, msg.unit, msg.test_id) == (channel, block.unit, "test-id-1")
     assert (msg.first_sample_index, msg.filter_type, msg.cfc_class) == (-625 + n, 1, 180)
@@ -40,3 +43,79 @@ def test_truncated_block_is_rejected():
         decode_sample_block(cdr[:-9])
     with pytest.raises(CdrError):
         decode_sample_block(b"\x07\x07\x00\x00" + cdr[4:])
+
+
+def _frame_msg(blocks, stamp_ns, test_id):
+    """The same frame built field by field through rclpy's message class."""
+    msg = SampleFrame()
+    msg.header.stamp = stamp_msg(stamp_ns)
+    msg.header.frame_id = "rig"
+    msg.test_id = test_id
+    msg.sample_rate = float(blocks[0].sample_rate) if blocks else 0.0
+    msg.channel_ids = [b.channel_id for b in blocks]
+    msg.units = [b.unit for b in blocks]
+    msg.first_sample_indices = [int(b.first_index) for b in blocks]
+    msg.sample_counts = [int(b.data.size) for b in blocks]
+    msg.filter_types = [int(b.filter_type) for b in blocks]
+    msg.cfc_classes = [int(b.cfc_class) for b in blocks]
+    msg.data = array.array("d", np.concatenate([b.data for b in blocks]).tobytes()
+                           if blocks else b"")
+    return msg
+
+
+@pytest.mark.parametrize("counts", [[], [0], [125] * 15, [1, 0, 7, 300], [3, 125, 125]])
+def test_frame_codec_matches_rclpy(counts):
+    rng = np.random.default_rng(len(counts))
+    blocks = [Block(f"ch{i}" * (i + 1), ["N", "m", "m/s^2"][i % 3], 12500.0, -625 + 17 * i,
+                    rng.normal(size=n), i % 3, (0, 180, 1000)[i % 3])
+              for i, n in enumerate(counts)]
+    ours = encode_sample_frame(blocks, STAMP, "test-id-2")
+    theirs = serialize_message(_frame_msg(blocks, STAMP, "test-id-2"))
+    assert len(theirs) - 8 * len(blocks) - 16 <= len(ours) <= len(theirs)
+    msg = deserialize_message(ours, SampleFrame)
+    assert list(msg.channel_ids) == [b.channel_id for b in blocks]
+    assert list(msg.sample_counts) == counts and msg.test_id == "test-id-2"
+    assert msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec == STAMP
+    decoded, stamp, test_id = decode_sample_frame(theirs)
+    assert (stamp, test_id) == (STAMP, "test-id-2")
+    assert len(decoded) == len(blocks)
+    for got, want in zip(decoded, blocks):
+        assert (got.channel_id, got.unit, got.first_index, got.filter_type, got.cfc_class) == (
+            want.channel_id, want.unit, want.first_index, want.filter_type, want.cfc_class)
+        assert got.sample_rate == 12500.0
+        np.testing.assert_array_equal(got.data, want.data)
+
+
+def test_bad_frames_are_rejected():
+    blocks = [Block("a", "N", 100.0, 0, np.ones(4)), Block("b", "N", 100.0, 0, np.ones(3))]
+    cdr = encode_sample_frame(blocks, 0, "t")
+    with pytest.raises(CdrError):
+        decode_sample_frame(cdr[:-9])
+    with pytest.raises(CdrError):  # a block's bytes are not a frame
+        decode_sample_frame(encode_sample_block(blocks[0], 0, "t"))
+    with pytest.raises(ValueError, match="one sample rate"):
+        encode_sample_frame([blocks[0], Block("c", "N", 50.0, 0, np.ones(2))], 0, "t")
+
+
+@pytest.mark.parametrize("test_id", ["", "t", "tt", "ttt", "tttt", "ttttt"])
+@pytest.mark.parametrize("counts", [[], [0], [0, 2], [2, 0]])
+def test_empty_sequences_decode_from_rclpy(test_id, counts):
+    """Fast CDR aligns a sequence's elements only when it has any (every offset shifted here)."""
+    blocks = [Block(f"c{i}", "N", 1.0, i, np.arange(n, dtype=float)) for i, n in enumerate(counts)]
+    decoded, _, got_id = decode_sample_frame(serialize_message(_frame_msg(blocks, 0, test_id)))
+    assert got_id == test_id and [b.data.tolist() for b in decoded] == [
+        b.data.tolist() for b in blocks]
+    block = Block("x", "N", 1.0, 0, np.empty(0))
+    decoded_block, _, _ = decode_sample_block(serialize_message(block_to_msg(block, 0, test_id)))
+    assert decoded_block.data.size == 0 and decoded_block.channel_id == "x"
+    assert deserialize_message(encode_sample_frame(blocks, 0, test_id),
+                               SampleFrame).test_id == test_id
+
+
+def test_recalled_channel_names_follow_the_bytes():
+    """Names are recalled from recent frames only when their bytes are the same."""
+    def frame(names):
+        return encode_sample_frame([Block(n, "N", 1.0, 0, np.ones(2)) for n in names], 0, "t")
+
+    for names in (["ab", "cd"], ["ab", "ce"], ["ab", "cd"], ["ab"], ["ab", "cd", "ef"]):
+        assert [b.channel_id for b in decode_sample_frame(frame(names))[0]] == names

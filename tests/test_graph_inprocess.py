@@ -8,12 +8,15 @@ import numpy as np
 import pytest
 from rclpy.parameter import Parameter
 
+from msgs_py import topics
 from msgs_py.bags import read_bag
 from msgs_py.catalogue import DROP_RIG_CHANNELS
 from msgs_py.ros_common import make_executor
 from rig_nodes.cfc import cfc_filter
 from rig_nodes.evaluator_node import EvaluatorNode
 from rig_nodes.filter_node import CfcFilterNode
+from rig_nodes.inprocess import record_twin, spin_until
+from rig_nodes.player_node import PlayerNode
 from rig_nodes.recorder_node import RecorderNode
 from sim_nodes.simulator_node import SimulatorNode
 from sim_nodes.solver import load_scenario, simulate
@@ -28,17 +31,23 @@ def offline_run():
     return simulate(load_scenario("drop-3m05"), seed=0)
 
 
-def test_inprocess_graph_reports_and_records(rclpy_context, tmp_path, offline_run):
+# frames: head_az at CFC 1000 makes the filtered frames carry channels of two lags
+TRANSPORTS = {"blocks": [""], "frames": ["head_az=1000"]}
+
+
+@pytest.mark.parametrize("transport", sorted(TRANSPORTS))
+def test_inprocess_graph_reports_and_records(rclpy_context, tmp_path, offline_run, transport):
     ctx = rclpy_context
     bag_path = tmp_path / "run"
     recorder = RecorderNode(context=ctx, parameter_overrides=_params(
         output=str(bag_path), stop_after_final=True))
     evaluator = EvaluatorNode(context=ctx, parameter_overrides=_params(
         report_path=str(tmp_path / "criteria.json")))
-    cfc = CfcFilterNode(context=ctx)
+    cfc = CfcFilterNode(context=ctx, parameter_overrides=_params(
+        transport=transport, channel_cfc=TRANSPORTS[transport]))
     sim = SimulatorNode(context=ctx, parameter_overrides=_params(
         paced=False, test_id="inproc", wait_for_subscribers=2, wait_for_filtered_subscribers=2,
-        exit_when_done=False))
+        exit_when_done=False, transport=transport))
     executor = make_executor(context=ctx)
     for node in (recorder, evaluator, cfc, sim):
         executor.add_node(node)
@@ -70,5 +79,44 @@ def test_inprocess_graph_reports_and_records(rclpy_context, tmp_path, offline_ru
         assert contents.filtered.channels[cid].size == raw.n_samples
     np.testing.assert_allclose(contents.filtered.channels["lumbar_fz"], lumbar_offline,
                                atol=1e-6 * np.abs(raw.channels["lumbar_fz"]).max())
+    head_class = 1000 if transport == "frames" else 180
+    np.testing.assert_allclose(contents.filtered.channels["head_az"],
+                               cfc_filter(raw.channels["head_az"], raw.fs, head_class),
+                               atol=1e-6 * np.abs(raw.channels["head_az"]).max())
     assert contents.criteria_final
     assert {c["name"] for c in contents.criteria} == set(final)
+    # the streams went in the transport asked for, and only in it
+    frame_topics = {"/rig/frames/raw", "/rig/frames/filtered"}
+    stream_topics = {t for t in contents.topics if topics.stage_of(t)}
+    if transport == "frames":
+        assert stream_topics == frame_topics
+        assert contents.topics["/rig/frames/raw"] == -(-raw.n_samples // 125)
+    else:
+        assert stream_topics.isdisjoint(frame_topics) and len(stream_topics) == 30
+
+
+def test_player_replays_a_frames_bag_as_recorded(rclpy_context, ros_domain, tmp_path):
+    """A bag of frames replayed under /ref and recorded again holds the same samples."""
+    bag = tmp_path / "frames"
+    record_twin(bag, ["record.duration_s=0.1"], transport="frames", domain_id=ros_domain)
+    player = PlayerNode(context=rclpy_context, parameter_overrides=_params(
+        bag=str(bag), rate=0.0, wait_for_subscribers=1, exit_when_done=False))
+    again = RecorderNode(context=rclpy_context, parameter_overrides=_params(
+        output=str(tmp_path / "again"), namespaces=["ref"]))
+
+    def replayed_to_the_end() -> bool:  # both frame streams recorded up to the END event
+        reached = [again.next_index[f"/ref/rig/frames/{stage}"] for stage in ("raw", "filtered")]
+        return (player.finished and again.end_index is not None
+                and all(r and min(r.values()) >= again.end_index for r in reached))
+
+    assert spin_until(rclpy_context, [player, again], replayed_to_the_end, 30)
+    again.close()
+    for node in (player, again):
+        node.destroy_node()
+    original, replayed = read_bag(bag), read_bag(tmp_path / "again", namespace="ref")
+    assert set(replayed.topics) >= {"/ref/rig/frames/raw", "/ref/rig/frames/filtered"}
+    for stage in ("raw", "filtered"):
+        a, b = getattr(original, stage), getattr(replayed, stage)
+        assert a.first_index == b.first_index and set(a.channels) == set(b.channels)
+        for cid in a.channels:
+            np.testing.assert_array_equal(a.channels[cid], b.channels[cid])

@@ -37,10 +37,12 @@ def test_ros2_run_layout(package):
         assert path.read_text().splitlines()[0].startswith("#!")
 
 
-def test_demo_as_processes_loses_no_sample(tmp_path):
+@pytest.mark.parametrize("transport", ["blocks", "frames"])
+def test_demo_as_processes_loses_no_sample(tmp_path, transport):
     out = tmp_path / "demo"
     proc = subprocess.run([sys.executable, "-m", "rig_nodes.cli", "demo", "--unpaced",
-                           "--out", str(out)], capture_output=True, text=True, timeout=240)
+                           "--transport", transport, "--out", str(out)],
+                          capture_output=True, text=True, timeout=240)
     assert proc.returncode == 0, proc.stderr
     assert "Injury criteria" in proc.stdout and "lumbar_compression_peak" in proc.stdout
     report = json.loads((out / "report.json").read_text())
@@ -53,6 +55,8 @@ def test_demo_as_processes_loses_no_sample(tmp_path):
     assert set(DROP_RIG_CHANNELS) <= set(contents.raw.channels)
     assert set(DROP_RIG_CHANNELS) <= set(contents.filtered.channels)
     assert contents.raw.n_samples == contents.filtered.n_samples
+    assert report["transport"] == transport
+    assert ("/rig/frames/raw" in contents.topics) == (transport == "frames")
     # the live comparison with the reference bag, aligned on the test events of both sides
     comparison = report["comparison"]
     assert comparison["alignment"]["method"] == "events"

@@ -13,9 +13,10 @@ from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 from rosbags.typesys.store import Typestore
 
 PACKAGE = "rigtwin_interfaces"
-MESSAGES = ("SampleBlock", "TestEvent", "Criterion", "CriteriaReport", "ChannelScore",
+MESSAGES = ("SampleBlock", "SampleFrame", "TestEvent", "Criterion", "CriteriaReport", "ChannelScore",
             "ComparisonReport")
 SAMPLE_BLOCK = f"{PACKAGE}/msg/SampleBlock"
+SAMPLE_FRAME = f"{PACKAGE}/msg/SampleFrame"
 TEST_EVENT = f"{PACKAGE}/msg/TestEvent"
 CRITERIA_REPORT = f"{PACKAGE}/msg/CriteriaReport"
 COMPARISON_REPORT = f"{PACKAGE}/msg/ComparisonReport"

@@ -3,6 +3,8 @@ from __future__ import annotations
 
 RAW_PREFIX = "rig/raw"
 FILTERED_PREFIX = "rig/filtered"
+FRAMES_PREFIX = "rig/frames"  # one SampleFrame topic per stage: rig/frames/raw, .../filtered
+STAGES = ("raw", "filtered")
 EVENTS = "rig/events"
 CRITERIA = "rig/criteria"
 COMPARISON = "rig/comparison"
@@ -15,6 +17,20 @@ def raw_topic(channel_id: str, namespace: str = "") -> str:
 
 def filtered_topic(channel_id: str, namespace: str = "") -> str:
     return join_namespace(namespace, f"{FILTERED_PREFIX}/{channel_id}")
+
+
+def frame_topic(stage: str, namespace: str = "") -> str:
+    """The topic of one stage's multi-channel frames (the alternative to per-channel blocks)."""
+    if stage not in STAGES:
+        raise ValueError(f"stage {stage!r} is not one of {STAGES}")
+    return join_namespace(namespace, f"{FRAMES_PREFIX}/{stage}")
+
+
+def block_topic(stage: str, channel_id: str, namespace: str = "") -> str:
+    """The per-channel sample-block topic of a stage."""
+    if stage not in STAGES:
+        raise ValueError(f"stage {stage!r} is not one of {STAGES}")
+    return raw_topic(channel_id, namespace) if stage == "raw" else filtered_topic(channel_id, namespace)
 
 
 def events_topic(namespace: str = "") -> str:
@@ -37,6 +53,20 @@ def join_namespace(namespace: str, name: str) -> str:
 def channel_of(topic: str) -> tuple[str, str] | None:
     """(stage, channel id) of a sample-block topic, stage 'raw' or 'filtered'; None otherwise."""
     parts = topic.strip("/").split("/")
-    if len(parts) >= 3 and parts[-3] == "rig" and parts[-2] in ("raw", "filtered"):
+    if len(parts) >= 3 and parts[-3] == "rig" and parts[-2] in STAGES:
         return parts[-2], parts[-1]
     return None
+
+
+def frame_stage_of(topic: str) -> str | None:
+    """Stage ('raw' or 'filtered') of a sample-frame topic; None for any other topic."""
+    parts = topic.strip("/").split("/")
+    if len(parts) >= 3 and parts[-3:-1] == ["rig", "frames"] and parts[-1] in STAGES:
+        return parts[-1]
+    return None
+
+
+def stage_of(topic: str) -> str | None:
+    """Stage of a sample-block or sample-frame topic; None for any other topic."""
+    block = channel_of(topic)
+    return block[0] if block is not None else frame_stage_of(topic)

@@ -59,14 +59,22 @@ def _lfilter(b: np.ndarray, a: np.ndarray, x: np.ndarray, zi: np.ndarray
              ) -> tuple[np.ndarray, np.ndarray]:
     """scipy.signal.lfilter(b, a, x, zi=zi) along the last axis, for the 2-pole pass.
 
-    One channel (the live filter node's case) goes through a compiled transposed direct form
-    II, the same recursion as lfilter: scipy's per-call overhead is larger than the work on a
-    125-sample block. Several channels at once stay with scipy.
+    One channel or a stack of channels (the live filter node's cases) goes through a compiled
+    transposed direct form II, the same recursion as lfilter: scipy's per-call overhead is
+    larger than the work on a 125-sample block. Higher dimensions stay with scipy.
     """
-    if x.ndim == 1:
-        return _biquad_1d(b, a, np.ascontiguousarray(x, dtype=np.float64),
-                          np.ascontiguousarray(zi, dtype=np.float64))
+    if x.ndim <= 2:
+        kernel = _biquad_1d if x.ndim == 1 else _biquad_rows
+        return kernel(b, a, np.ascontiguousarray(x, dtype=np.float64),
+                      np.ascontiguousarray(zi, dtype=np.float64))
     return signal.lfilter(b, a, x, zi=zi)
+
+
+def warm_up() -> None:
+    """Load the compiled kernels now (a first call costs ~0.2 s), not on a live stream's first
+    block."""
+    for x in (np.zeros(4), np.zeros((2, 4))):
+        _lfilter(np.ones(3), np.ones(3), x, np.zeros((*x.shape[:-1], 2)))
 
 
 class CfcInputError(ValueError):
@@ -120,6 +128,16 @@ def _check_signal(x: np.ndarray, min_samples: int) -> None:
 
 def _front_pad(x: np.ndarray, p: int) -> np.ndarray:
     return 2.0 * x[..., :1] - x[..., p:0:-1]
+
+
+@njit(cache=True)
+def _biquad_rows(b: np.ndarray, a: np.ndarray, x: np.ndarray, zi: np.ndarray
+                 ) -> tuple[np.ndarray, np.ndarray]:  # pragma: no cover - compiled
+    y = np.empty_like(x)
+    z = np.empty_like(zi)
+    for row in range(x.shape[0]):
+        y[row], z[row] = _biquad_1d(b, a, x[row], zi[row])
+    return y, z
 
 
 def _back_pad(x: np.ndarray, p: int) -> np.ndarray:

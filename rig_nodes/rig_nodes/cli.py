@@ -60,6 +60,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", type=Path, default=None,
                    help="output folder (default: demo-out/run-<time>; must not exist)")
     p.add_argument("--unpaced", action="store_true", help="stream as fast as the graph takes it")
+    p.add_argument("--transport", choices=("blocks", "frames"), default="blocks",
+                   help="sample streams as a SampleBlock per channel (default) or one "
+                        "SampleFrame per block period (faster unpaced)")
     p.add_argument("--timeout", type=float, default=120.0, help="s before the demo gives up")
     p.add_argument("--reference", type=Path, default=None,
                    help="reference bag to compare with (default: bags/drop-3m05-as-tested)")

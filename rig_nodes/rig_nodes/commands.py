@@ -150,7 +150,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
     out = args.out or Path("demo-out") / time.strftime("run-%Y%m%d-%H%M%S")
     out.parent.mkdir(parents=True, exist_ok=True)
     reference = None if args.no_compare else (args.reference or REFERENCE_BAG)
-    return run_demo(out, paced=not args.unpaced, timeout=args.timeout,
+    return run_demo(out, paced=not args.unpaced, transport=args.transport, timeout=args.timeout,
                     reference=reference if reference and Path(reference).exists() else None)
 
 

@@ -8,15 +8,16 @@ from pathlib import Path
 
 from rclpy.node import Node
 from rcl_interfaces.msg import ParameterDescriptor
-from rigtwin_interfaces.msg import ChannelScore, ComparisonReport, SampleBlock, TestEvent
+from rigtwin_interfaces.msg import ChannelScore, ComparisonReport, TestEvent
 
 from msgs_py import topics
 from msgs_py.assembly import ChannelAssembler, add_block, overlapping
 from msgs_py.catalogue import DROP_RIG_CHANNELS
 from msgs_py.channelset import ChannelSet
-from msgs_py.cdr import decode_sample_block
+from msgs_py.blocks import Block
 from msgs_py.ros_codecs import event_name, stamp_msg
-from msgs_py.ros_common import LATCHED_QOS, STREAM_QOS, GapReporter, run_node, stop_soon
+from msgs_py.ros_common import LATCHED_QOS, GapReporter, run_node, stop_soon
+from msgs_py.streams import subscribe_stream
 
 from .comparison import SetComparison, channel_score_fields, compare_sets
 
@@ -66,7 +67,6 @@ class ComparatorNode(Node):
         self.channels = list(g("channels"))
         if not self.channels:
             raise ValueError("parameter channels: at least one channel is needed")
-        topic_of = topics.filtered_topic if stage == "filtered" else topics.raw_topic
         self.report_dir = g("report_dir")
         self.final_timeout = float(g("final_timeout"))
         self.idle_end = float(g("idle_end"))
@@ -77,10 +77,9 @@ class ComparatorNode(Node):
         self.pub = self.create_publisher(ComparisonReport, topics.comparison_topic(g("namespace")),
                                          LATCHED_QOS)
         for side, ns in (("test", g("namespace")), ("reference", g("reference_namespace"))):
-            for cid in self.channels:
-                self.create_subscription(SampleBlock, topic_of(cid, ns),
-                                         lambda m, s=side: self.on_block(s, m), STREAM_QOS,
-                                         raw=True)
+            subscribe_stream(self, stage, ns, self.channels,
+                             lambda blocks, _stamp, test_id, _tr, s=side: self.on_blocks(
+                                 s, blocks, test_id))
             self.create_subscription(TestEvent, topics.events_topic(ns),
                                      lambda m, s=side: self.on_event(s, m), LATCHED_QOS)
         self.create_timer(float(g("report_period")), self.on_timer)
@@ -89,12 +88,12 @@ class ComparatorNode(Node):
         self.final_result: dict | None = None
         self.done = False
 
-    def on_block(self, side: str, cdr: bytes) -> None:
-        block, _, test_id = decode_sample_block(cdr)
+    def on_blocks(self, side: str, blocks: list[Block], test_id: str) -> None:
         s = self.sides[side]
-        gap = add_block(s.assemblers, block)
-        if gap is not None:
-            self.gaps.report(gap, f"{side}/{block.channel_id}")
+        for block in blocks:
+            gap = add_block(s.assemblers, block)
+            if gap is not None:
+                self.gaps.report(gap, f"{side}/{block.channel_id}")
         s.test_id = test_id
         s.last_block_at = time.monotonic()
         self.changed = True

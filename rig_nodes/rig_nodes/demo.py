@@ -44,7 +44,7 @@ def format_figures(figures: dict) -> str:
 
 
 def run_demo(out: Path, paced: bool = True, timeout: float = 120.0,
-             reference: Path | None = None) -> int:
+             reference: Path | None = None, transport: str = "blocks") -> int:
     with atomic_directory(out) as tmp:
         bag_path = tmp / SCENARIO
         graph = Graph(log_dir=tmp / "logs")
@@ -65,9 +65,11 @@ def run_demo(out: Path, paced: bool = True, timeout: float = 120.0,
             graph.start("evaluator", "rig_nodes", "evaluator",
                         {"report_path": str(tmp / "criteria-live.json"), "exit_when_done": True,
                          "report_subscribers": RECORDER_REPORT_SUBSCRIPTIONS})
-            graph.start("cfc_filter", "rig_nodes", "cfc_filter", {"cfc": 180})
+            graph.start("cfc_filter", "rig_nodes", "cfc_filter",
+                        {"cfc": 180, "transport": transport})
             graph.start("simulator", "sim_nodes", "simulator",
                         {"scenario": SCENARIO, "paced": paced, "test_id": f"{SCENARIO}-demo",
+                         "transport": transport,
                          "wait_for_subscribers": 2, "wait_for_filtered_subscribers": 2,
                          # filter, evaluator, the recorder's two and the comparator: the END
                          # event must reach them all
@@ -89,7 +91,7 @@ def run_demo(out: Path, paced: bool = True, timeout: float = 120.0,
         figures = drop_figures(filtered).to_dict()
         plots = plot_channels(filtered, tmp, f"{SCENARIO} (twin, CFC 180)")
         report = {"test_id": contents.test_id, "scenario": SCENARIO, "domain_id": graph.domain_id,
-                  "paced": paced, "wall_s": wall, "lost_samples": lost,
+                  "paced": paced, "transport": transport, "wall_s": wall, "lost_samples": lost,
                   "criteria_final": contents.criteria_final, "criteria": contents.criteria,
                   "drop_figures": figures, "topics": contents.topics,
                   "plots": [p.name for p in plots]}
@@ -99,7 +101,8 @@ def run_demo(out: Path, paced: bool = True, timeout: float = 120.0,
             report["comparison"] = {"reference": str(reference), **comparison["comparison"]}
         write_json(tmp / "report.json", report)
     print(f"rigtwin demo: {SCENARIO}, live graph on ROS domain {graph.domain_id} "
-          f"({'paced' if paced else 'unpaced'}, {wall:.1f} s wall, {lost} samples lost)\n")
+          f"({'paced' if paced else 'unpaced'}, {transport}, {wall:.1f} s wall, "
+          f"{lost} samples lost)\n")
     print("Injury criteria (final report of the evaluator node, CFC 180 channels)")
     print(format_criteria(contents.criteria))
     print("\nCalibration figures against the published drop test (REFERENCE.md §1 B)")

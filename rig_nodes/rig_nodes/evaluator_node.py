@@ -6,14 +6,15 @@ import time
 
 from rclpy.node import Node
 from rcl_interfaces.msg import ParameterDescriptor
-from rigtwin_interfaces.msg import CriteriaReport, SampleBlock, TestEvent
+from rigtwin_interfaces.msg import CriteriaReport, TestEvent
 
 from msgs_py import topics
 from msgs_py.assembly import ChannelAssembler, add_block, overlapping
 from msgs_py.catalogue import CATALOGUE, DROP_RIG_CHANNELS
-from msgs_py.cdr import decode_sample_block
+from msgs_py.blocks import Block
 from msgs_py.ros_codecs import criteria_to_msg, event_name
-from msgs_py.ros_common import LATCHED_QOS, STREAM_QOS, GapReporter, run_node, stop_soon
+from msgs_py.ros_common import LATCHED_QOS, GapReporter, run_node, stop_soon
+from msgs_py.streams import subscribe_stream
 
 from .criteria import evaluate
 from .reports import criteria_dicts, write_json
@@ -41,7 +42,6 @@ class EvaluatorNode(Node):
         unknown = [c for c in channels if c not in CATALOGUE]
         if unknown:
             raise ValueError(f"parameter channels: unknown channel(s) {', '.join(unknown)}")
-        topic_of = topics.filtered_topic if source == "filtered" else topics.raw_topic
         self.channels = channels
         self.report_path = g("report_path")
         self.final_timeout = float(g("final_timeout"))
@@ -49,9 +49,7 @@ class EvaluatorNode(Node):
         self.report_subscribers = int(g("report_subscribers"))
         self.gaps = GapReporter(self)
         self.pub = self.create_publisher(CriteriaReport, topics.criteria_topic(ns), LATCHED_QOS)
-        for cid in channels:
-            self.create_subscription(SampleBlock, topic_of(cid, ns), self.on_block, STREAM_QOS,
-                                     raw=True)
+        subscribe_stream(self, source, ns, channels, self.on_blocks)
         self.create_subscription(TestEvent, topics.events_topic(ns), self.on_event, LATCHED_QOS)
         self.create_timer(float(g("report_period")), self.on_timer)
         self._reset()
@@ -66,11 +64,11 @@ class EvaluatorNode(Node):
         self.changed = False
         self._next_running = 0.0
 
-    def on_block(self, cdr: bytes) -> None:
-        block, _, test_id = decode_sample_block(cdr)
-        gap = add_block(self.assemblers, block)
-        if gap is not None:
-            self.gaps.report(gap, block.channel_id)
+    def on_blocks(self, blocks: list[Block], _stamp_ns: int, test_id: str, _transport: str) -> None:
+        for block in blocks:
+            gap = add_block(self.assemblers, block)
+            if gap is not None:
+                self.gaps.report(gap, block.channel_id)
         self.test_id = test_id
         self.changed = True
         self._finalise_if_complete()

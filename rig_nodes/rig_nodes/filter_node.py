@@ -1,23 +1,26 @@
-"""CFC filter node: raw sample blocks in, SAE J211-1 (or ISO 6487) filtered blocks out, live.
+"""CFC filter node: raw sample blocks (or frames) in, SAE J211-1 (or ISO 6487) filtered blocks
+(or frames, parameter ``transport``) out, live (msgs_py.streams).
 
 Each channel runs a fixed-lag streaming filter (rig_nodes.cfc.StreamingCfcFilter) whose output
-matches the offline forward-backward filter; the END event flushes the tails.
+matches the offline forward-backward filter; the channels of a frame that share a CFC class and
+arrive aligned run as one stacked filter. The END event flushes the tails.
 """
 from __future__ import annotations
 
+import numpy as np
 from rclpy.node import Node
 from rcl_interfaces.msg import ParameterDescriptor
-from rigtwin_interfaces.msg import SampleBlock, TestEvent
+from rigtwin_interfaces.msg import TestEvent
 
 from msgs_py import topics
 from msgs_py.assembly import Gap
 from msgs_py.blocks import FILTER_TYPES, Block
 from msgs_py.catalogue import CATALOGUE, DROP_RIG_CHANNELS, CFC_CLASSES
-from msgs_py.cdr import decode_sample_block, encode_sample_block
 from msgs_py.ros_codecs import event_name
+from msgs_py.ros_common import LATCHED_QOS, GapReporter, run_node
+from msgs_py.streams import StreamPublisher, check_transport, subscribe_stream
 
-from .cfc import StreamingCfcFilter
-from msgs_py.ros_common import LATCHED_QOS, STREAM_QOS, GapReporter, run_node
+from .cfc import StreamingCfcFilter, warm_up
 
 
 def parse_channel_classes(items: list[str], default: int) -> dict[str, int]:
@@ -33,15 +36,28 @@ def parse_channel_classes(items: list[str], default: int) -> dict[str, int]:
     return classes
 
 
-class _ChannelStream:
-    def __init__(self, block: Block, cfc: int, variant: str) -> None:
-        self.filter = StreamingCfcFilter(block.sample_rate, cfc, variant)
+class _Stream:
+    """One fixed-lag filter over one channel, or over a stack of channels of one CFC class that
+    arrive aligned (the scan of a frame): one filter state and one pair of sample indices."""
+
+    def __init__(self, blocks: list[Block], cfc: int, variant: str) -> None:
+        first = blocks[0]
+        self.channel_ids = [b.channel_id for b in blocks]
+        self.units = [b.unit for b in blocks]
+        self.sample_rate = first.sample_rate
         self.cfc = cfc
-        self.unit = block.unit
-        self.sample_rate = block.sample_rate
-        self.next_in = block.first_index
-        self.next_out = block.first_index
+        self.filter_type = FILTER_TYPES[variant]
+        self.filter = StreamingCfcFilter(first.sample_rate, cfc, variant)
+        self.next_in = self.next_out = first.first_index
         self.test_id = ""
+
+    def output(self, data: np.ndarray) -> list[Block]:
+        """Blocks of the filtered samples ``data`` (one row per channel) that follow on."""
+        rows = data.reshape(len(self.channel_ids), -1)
+        out = [Block(cid, unit, self.sample_rate, self.next_out, row, self.filter_type, self.cfc)
+               for cid, unit, row in zip(self.channel_ids, self.units, rows)]
+        self.next_out += rows.shape[1]
+        return out
 
 
 class CfcFilterNode(Node):
@@ -57,6 +73,9 @@ class CfcFilterNode(Node):
             description="catalogue channels to filter"))
         self.declare_parameter("namespace", "", ParameterDescriptor(
             description="topic namespace of the rig (e.g. 'ref' for a replayed bag)"))
+        self.declare_parameter("transport", "blocks", ParameterDescriptor(
+            description="output as blocks (a SampleBlock per channel) or frames (one "
+                        "SampleFrame per input message); either input is taken"))
         default = self.get_parameter("cfc").value
         if default not in CFC_CLASSES:
             raise ValueError(f"parameter cfc: {default} is not one of {CFC_CLASSES}")
@@ -70,57 +89,64 @@ class CfcFilterNode(Node):
         unknown = [c for c in channels if c not in CATALOGUE]
         if unknown:
             raise ValueError(f"parameter channels: unknown channel(s) {', '.join(unknown)}")
+        self.transport = check_transport(self.get_parameter("transport").value)
         self.gaps = GapReporter(self)
-        self.streams: dict[str, _ChannelStream] = {}
-        self.pubs = {cid: self.create_publisher(SampleBlock, topics.filtered_topic(cid, ns),
-                                                STREAM_QOS) for cid in channels}
-        # blocks travel serialised both ways (msgs_py.cdr): no Python message objects per block
-        self.subs = [self.create_subscription(SampleBlock, topics.raw_topic(cid, ns),
-                                              self.on_block, STREAM_QOS, raw=True)
-                     for cid in channels]
+        # key: the channel ids a filter runs over (one, or a frame's aligned channels of a class)
+        self.streams: dict[tuple[str, ...], _Stream] = {}
+        self.out = StreamPublisher(self, "filtered", ns, channels, self.transport)
+        self.subs = subscribe_stream(self, "raw", ns, channels, self.on_blocks)
         self.create_subscription(TestEvent, topics.events_topic(ns), self.on_event, LATCHED_QOS)
         self.end_index: int | None = None
+        warm_up()
 
-    def on_block(self, cdr: bytes) -> None:
-        block, stamp_ns, test_id = decode_sample_block(cdr)
-        stream = self.streams.get(block.channel_id)
-        if stream is None:
-            stream = self.streams[block.channel_id] = _ChannelStream(
-                block, self.classes[block.channel_id], self.variant)
-        stream.test_id = test_id
-        if block.first_index != stream.next_in:
-            # the filter state cannot bridge missing samples: report, and continue the stream
-            self.gaps.report(Gap(block.channel_id, stream.next_in, block.first_index),
-                             topics.raw_topic(block.channel_id))
-        stream.next_in = block.first_index + block.data.size
-        self._emit(block.channel_id, stream, stream.filter.push(block.data), stamp_ns)
-        self._finish_if_complete(block.channel_id, stamp_ns)
+    def _aligned_groups(self, blocks: list[Block]) -> list[list[Block]]:
+        """The blocks grouped by CFC class, first index and length, in arrival order: each
+        group is filtered as one stack of channels (one compiled call instead of one each)."""
+        groups: dict[tuple[int, int, int], list[Block]] = {}
+        for block in blocks:
+            key = (self.classes[block.channel_id], block.first_index, block.data.size)
+            groups.setdefault(key, []).append(block)
+        return list(groups.values())
+
+    def on_blocks(self, blocks: list[Block], stamp_ns: int, test_id: str, _transport: str) -> None:
+        out: list[Block] = []
+        for group in self._aligned_groups(blocks):
+            key = tuple(b.channel_id for b in group)
+            stream = self.streams.get(key)
+            if stream is None:
+                stream = self.streams[key] = _Stream(group, self.classes[key[0]], self.variant)
+            stream.test_id = test_id
+            first = group[0].first_index
+            if first != stream.next_in:
+                # the filter state cannot bridge missing samples: report, and continue the stream
+                for cid in key:
+                    self.gaps.report(Gap(cid, stream.next_in, first), topics.raw_topic(cid))
+            stream.next_in = first + group[0].data.size
+            data = group[0].data if len(group) == 1 else np.stack([b.data for b in group])
+            out += stream.output(stream.filter.push(data))
+        self.out.publish(out, stamp_ns, test_id, self.transport)
+        self._flush_complete(stamp_ns)
 
     def on_event(self, msg: TestEvent) -> None:
-        # Events travel on their own topic, so END may overtake the last blocks: each channel
+        # Events travel on their own topic, so END may overtake the last blocks: each stream
         # is flushed once its input has reached END's sample index.
         if event_name(msg) == "armed":
             self.end_index = None
         if event_name(msg) != "end":
             return
         self.end_index = msg.sample_index
-        stamp_ns = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
-        for cid in list(self.streams):
-            self._finish_if_complete(cid, stamp_ns)
+        self._flush_complete(msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec)
 
-    def _finish_if_complete(self, cid: str, stamp_ns: int) -> None:
-        stream = self.streams[cid]
-        if self.end_index is not None and stream.next_in >= self.end_index:
-            self._emit(cid, stream, stream.filter.flush(), stamp_ns)
-            del self.streams[cid]
-
-    def _emit(self, cid: str, stream: _ChannelStream, data, stamp_ns: int) -> None:
-        if data.size == 0:
+    def _flush_complete(self, stamp_ns: int) -> None:
+        if self.end_index is None:
             return
-        out = Block(cid, stream.unit, stream.sample_rate, stream.next_out, data,
-                    FILTER_TYPES[self.variant], stream.cfc)
-        self.pubs[cid].publish(encode_sample_block(out, stamp_ns, stream.test_id))
-        stream.next_out += data.size
+        done = [key for key, s in self.streams.items() if s.next_in >= self.end_index]
+        if not done:
+            return
+        tails = [b for key in done for b in self.streams[key].output(self.streams[key].filter.flush())]
+        self.out.publish(tails, stamp_ns, self.streams[done[0]].test_id, self.transport)
+        for key in done:
+            del self.streams[key]
 
 
 def main(args: list[str] | None = None) -> int:

@@ -31,8 +31,8 @@ def spin_until(context, nodes: list[Node], done: Callable[[], bool], timeout_s: 
 
 
 def record_twin(bag: Path, overrides: list[str], *, seed: int = 0, noise: bool = False,
-                test_id: str = "twin", domain_id: int | None = None, timeout_s: float = 120.0
-                ) -> dict:
+                test_id: str = "twin", domain_id: int | None = None, timeout_s: float = 120.0,
+                transport: str = "blocks") -> dict:
     """Simulator → CFC filter → evaluator, all recorded by the recorder node into ``bag``.
 
     Returns the evaluator's final criteria. Unpaced: the graph runs as fast as it can.
@@ -49,9 +49,10 @@ def record_twin(bag: Path, overrides: list[str], *, seed: int = 0, noise: bool =
         recorder = RecorderNode(context=context, parameter_overrides=params(
             output=str(bag), stop_after_final=True))
         evaluator = EvaluatorNode(context=context)
-        cfc = CfcFilterNode(context=context)
+        cfc = CfcFilterNode(context=context, parameter_overrides=params(transport=transport))
         sim = SimulatorNode(context=context, parameter_overrides=params(
             paced=False, test_id=test_id, overrides=overrides or [""], seed=seed, noise=noise,
+            transport=transport,
             wait_for_subscribers=2, wait_for_filtered_subscribers=2, wait_for_event_subscribers=4,
             exit_when_done=False))
         nodes = [recorder, evaluator, cfc, sim]

@@ -1,4 +1,4 @@
-"""Bag player node: replays the sample blocks and test events of a rosbag2 bag (MCAP or
+"""Bag player node: replays the sample blocks (or frames) and test events of a rosbag2 bag (MCAP or
 sqlite3) under a namespace of choice (e.g. /ref), at the recorded rate, scaled, or as fast as
 the subscribers take it. Messages go out exactly as recorded (serialised CDR, no re-encoding)."""
 from __future__ import annotations
@@ -8,7 +8,7 @@ from pathlib import Path
 
 from rclpy.node import Node
 from rcl_interfaces.msg import ParameterDescriptor
-from rigtwin_interfaces.msg import SampleBlock, TestEvent
+from rigtwin_interfaces.msg import SampleBlock, SampleFrame, TestEvent
 from rosbags.highlevel import AnyReader
 
 from msgs_py import interfaces, topics
@@ -16,6 +16,7 @@ from msgs_py.bags import BagError
 from msgs_py.ros_common import LATCHED_QOS, STREAM_QOS, run_node, stop_soon
 
 _REPLAYED = {interfaces.SAMPLE_BLOCK: (SampleBlock, STREAM_QOS),
+             interfaces.SAMPLE_FRAME: (SampleFrame, STREAM_QOS),
              interfaces.TEST_EVENT: (TestEvent, LATCHED_QOS)}
 
 
@@ -34,11 +35,13 @@ def load_messages(path: Path) -> list[tuple[str, str, int, bytes]]:
     except Exception as err:  # rosbags raises many types for damaged files; one line
         raise BagError(f"cannot read bag {path}: {str(err).splitlines()[0] if str(err) else type(err).__name__}") from None
     if not out:
-        raise BagError(f"bag {path} holds no sample blocks or test events")
+        raise BagError(f"bag {path} holds no sample blocks, frames or test events")
     return out
 
 
 class PlayerNode(Node):
+    BURST_BYTES = 160_000
+
     def __init__(self, **node_options) -> None:
         super().__init__("player", **node_options)
         p = self.declare_parameter
@@ -63,7 +66,7 @@ class PlayerNode(Node):
             raise ValueError("parameter rate must be >= 0")
         stages = set(g("stages"))
         messages = [m for m in load_messages(Path(g("bag")))
-                    if m[1] != interfaces.SAMPLE_BLOCK or m[0].split("/")[2] in stages]
+                    if m[1] == interfaces.TEST_EVENT or topics.stage_of(m[0]) in stages]
         if not messages:
             raise ValueError(f"parameter stages: the bag has no {sorted(stages)} blocks")
         t_first = messages[0][2]
@@ -108,7 +111,8 @@ class PlayerNode(Node):
                 return
             self.t_start = time.monotonic()
         elapsed_ns = (time.monotonic() - self.t_start) * 1e9
-        burst = 150  # as fast as possible: ten block periods of 15 channels per tick
+        # as fast as possible: about ten block periods of 15 channels per tick, blocks or frames
+        budget = self.BURST_BYTES
         while self.position < len(self.messages):
             rel, _, stamp_ns, cdr = self.messages[self.position]
             if self.rate > 0 and max(0, stamp_ns - self.t_first) / self.rate > elapsed_ns:
@@ -116,8 +120,8 @@ class PlayerNode(Node):
             self.pubs[rel].publish(cdr)
             self.position += 1
             self.published += 1
-            burst -= 1
-            if self.rate == 0 and burst == 0:
+            budget -= len(cdr)
+            if self.rate == 0 and budget <= 0:
                 return
         if self.loop:
             self.position, self.t_start = 0, time.monotonic()

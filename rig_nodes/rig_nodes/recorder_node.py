@@ -9,12 +9,13 @@ import time
 from rclpy.node import Node
 from rcl_interfaces.msg import ParameterDescriptor
 from diagnostic_msgs.msg import DiagnosticArray
-from rigtwin_interfaces.msg import ComparisonReport, CriteriaReport, SampleBlock, TestEvent
+from rigtwin_interfaces.msg import (ComparisonReport, CriteriaReport, SampleBlock, SampleFrame,
+                                    TestEvent)
 
 from msgs_py import interfaces, topics
 from msgs_py.bags import BagWriter
 from msgs_py.catalogue import DROP_RIG_CHANNELS
-from msgs_py.cdr import decode_sample_block
+from msgs_py.cdr import decode_sample_block, decode_sample_frame
 from msgs_py.ros_codecs import event_name
 from msgs_py.ros_common import DIAGNOSTICS_QOS, LATCHED_QOS, STREAM_QOS, run_node
 
@@ -45,14 +46,17 @@ class RecorderNode(Node):
         self._closed = False
         self._finishing = False
         self._last_write = time.monotonic()
-        # block topic -> index one past its last recorded sample, to know when a test is whole
-        self.next_index: dict[str, int] = {}
+        # stream topic -> channel -> index one past its last recorded sample, to know when a
+        # test is whole
+        self.next_index: dict[str, dict[str, int]] = {}
         self.end_index: int | None = None
         for ns in g("namespaces"):
-            for cid in g("channels"):
-                for topic in (topics.raw_topic(cid, ns), topics.filtered_topic(cid, ns)):
-                    self.next_index[topic] = -(2**62)
-                    self._record(topic, SampleBlock, interfaces.SAMPLE_BLOCK, STREAM_QOS)
+            for stage in topics.STAGES:
+                for cid in g("channels"):
+                    self._record(topics.block_topic(stage, cid, ns), SampleBlock,
+                                 interfaces.SAMPLE_BLOCK, STREAM_QOS)
+                self._record(topics.frame_topic(stage, ns), SampleFrame, interfaces.SAMPLE_FRAME,
+                             STREAM_QOS)
             self._record(topics.events_topic(ns), TestEvent, interfaces.TEST_EVENT, LATCHED_QOS)
             self._record(topics.criteria_topic(ns), CriteriaReport, interfaces.CRITERIA_REPORT,
                          LATCHED_QOS)
@@ -68,17 +72,21 @@ class RecorderNode(Node):
                      DIAGNOSTICS_QOS)
 
     def _record(self, topic: str, msg_cls, msgtype: str, qos) -> None:
-        is_block = msgtype == interfaces.SAMPLE_BLOCK
+        decode = {interfaces.SAMPLE_BLOCK: lambda cdr: [decode_sample_block(cdr)[0]],
+                  interfaces.SAMPLE_FRAME: lambda cdr: decode_sample_frame(cdr)[0]}.get(msgtype)
+        if decode is not None:
+            self.next_index[topic] = {}
 
         def write(cdr: bytes) -> None:
             if self._closed:
                 return
             self.bag.write_cdr(topic, msgtype, time.time_ns(), cdr)
             self._last_write = time.monotonic()
-            if is_block:
-                block, _, _ = decode_sample_block(cdr)
-                self.next_index[topic] = max(self.next_index[topic],
-                                             block.first_index + block.data.size)
+            if decode is not None:
+                reached = self.next_index[topic]
+                for block in decode(cdr):
+                    reached[block.channel_id] = max(reached.get(block.channel_id, -(2**62)),
+                                                    block.first_index + block.data.size)
         self.create_subscription(msg_cls, topic, write, qos, raw=True)
 
     def _on_event(self, msg: TestEvent) -> None:
@@ -100,7 +108,8 @@ class RecorderNode(Node):
         quiet = time.monotonic() - self._last_write
         live = [t for t in self.next_index if self.count_publishers(t) > 0]
         whole = self.end_index is not None and all(
-            self.next_index[t] >= self.end_index for t in live)
+            self.next_index[t] and min(self.next_index[t].values()) >= self.end_index
+            for t in live)
         if (whole and quiet > self.QUIET_S) or quiet > self.GIVE_UP_S:
             if not whole:
                 self.get_logger().warning("closing the bag with streams short of the END event")

@@ -10,20 +10,20 @@ import time
 
 from rclpy.node import Node
 from rcl_interfaces.msg import ParameterDescriptor
-from rigtwin_interfaces.msg import SampleBlock, TestEvent
+from rigtwin_interfaces.msg import TestEvent
 
 from msgs_py import topics
 from msgs_py.blocks import block_size_for, iter_blocks
-from msgs_py.cdr import encode_sample_block
 from msgs_py.ros_codecs import event_to_msg
-
-from msgs_py.ros_common import LATCHED_QOS, STREAM_QOS, run_node, stop_soon
+from msgs_py.ros_common import LATCHED_QOS, run_node, stop_soon
+from msgs_py.streams import StreamPublisher, check_transport, stream_topics
 
 from .solver import load_scenario, simulate
 
 
 class SimulatorNode(Node):
     MAX_PERIODS_PER_TICK = 2
+
     def __init__(self, **node_options) -> None:
         super().__init__("simulator", **node_options)
         p = self.declare_parameter
@@ -33,6 +33,9 @@ class SimulatorNode(Node):
         p("noise", False, ParameterDescriptor(description="add the scenario's DAQ sensor noise"))
         p("paced", True, ParameterDescriptor(description="publish in wall-clock time"))
         p("block_period", 0.010, ParameterDescriptor(description="s of samples per block"))
+        p("transport", "blocks", ParameterDescriptor(
+            description="blocks (a SampleBlock per channel) or frames (one SampleFrame per "
+                        "block period, for fast unpaced runs)"))
         p("test_id", "", ParameterDescriptor(description="test id (default: scenario-<time>)"))
         p("namespace", "", ParameterDescriptor(description="topic namespace"))
         p("wait_for_subscribers", 0, ParameterDescriptor(
@@ -61,8 +64,9 @@ class SimulatorNode(Node):
         if not self.block_period > 0:
             raise ValueError("parameter block_period must be > 0")
         self.block_size = block_size_for(chset.fs, self.block_period)
-        self.pubs = {cid: self.create_publisher(SampleBlock, topics.raw_topic(cid, self.ns),
-                                                STREAM_QOS) for cid in chset.channels}
+        self.transport = check_transport(g("transport"))
+        self.streams = StreamPublisher(self, "raw", self.ns, list(chset.channels), self.transport)
+        self._filtered_topics = stream_topics("filtered", self.ns, chset.channels, self.transport)
         self.event_pub = self.create_publisher(TestEvent, topics.events_topic(self.ns), LATCHED_QOS)
         self._blocks = iter_blocks(chset, self.block_size)
         self._pending = None
@@ -88,12 +92,9 @@ class SimulatorNode(Node):
         raw_n, filtered_n, events_n = self._wait
         if self.event_pub.get_subscription_count() < events_n:
             return False
-        for cid in self.pubs:
-            if self.pubs[cid].get_subscription_count() < raw_n:
-                return False
-            if filtered_n and self.count_subscribers(topics.filtered_topic(cid, self.ns)) < filtered_n:
-                return False
-        return True
+        if any(pub.get_subscription_count() < raw_n for pub in self.streams.publishers):
+            return False
+        return all(self.count_subscribers(topic) >= filtered_n for topic in self._filtered_topics)
 
     def _event(self, name: str, test_time: float) -> None:
         stamp_ns = self._stamp0_ns + int(round((test_time - self.result.channels.t0) * 1e9))
@@ -134,9 +135,7 @@ class SimulatorNode(Node):
             if (offset + self.block_size) / chset.fs > elapsed:
                 return
             stamp_ns = self._stamp0_ns + int(round(offset / chset.fs * 1e9))
-            for block in blocks:
-                self.pubs[block.channel_id].publish(
-                    encode_sample_block(block, stamp_ns, self.test_id))
+            self.streams.publish(blocks, stamp_ns, self.test_id, self.transport)
             self.published_blocks += len(blocks)
             self._pending = None
 

@@ -7,6 +7,7 @@ find_package(std_msgs REQUIRED)
 
 rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/SampleBlock.msg"
+  "msg/SampleFrame.msg"
   "msg/TestEvent.msg"
   "msg/Criterion.msg"
   "msg/CriteriaReport.msg"

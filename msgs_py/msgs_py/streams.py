@@ -1,0 +1,108 @@
+"""Sample streams on the live graph, in either transport, serialised both ways.
+
+A stage (raw or filtered) of the rig travels as
+
+- ``blocks``: one SampleBlock per channel and block period on ``rig/<stage>/<channel>``, the
+  rig's standard contract (what a DAQ streams, what ``ros2 topic echo`` of one channel shows);
+- ``frames``: one SampleFrame per block period holding every channel, on ``rig/frames/<stage>``,
+  the same samples in 1/15 of the messages, for graphs that run faster than real time.
+
+Consumers subscribe to both and see blocks either way. Messages are taken and sent as CDR
+bytes (msgs_py.cdr): no rclpy message object is built per block.
+"""
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable, Sequence
+
+from rclpy.node import Node
+from rigtwin_interfaces.msg import SampleBlock, SampleFrame
+
+from . import topics
+from .blocks import Block
+from .cdr import decode_sample_block, decode_sample_frame, encode_sample_block, encode_sample_frame
+from .ros_common import STREAM_QOS
+
+TRANSPORTS = ("blocks", "frames")
+
+
+def check_transport(transport: str) -> str:
+    if transport not in TRANSPORTS:
+        raise ValueError(f"parameter transport: {transport!r} is not one of {', '.join(TRANSPORTS)}")
+    return transport
+
+
+def stream_topics(stage: str, namespace: str, channels: Iterable[str], transport: str) -> list[str]:
+    """The topics a stage's channels travel on in ``transport``."""
+    if check_transport(transport) == "frames":
+        return [topics.frame_topic(stage, namespace)]
+    return [topics.block_topic(stage, cid, namespace) for cid in channels]
+
+
+class StreamPublisher:
+    """Publishes one stage's blocks in either transport.
+
+    Given ``channels`` and ``transport``, the publishers exist from the start (a node can wait
+    for its subscribers to match); otherwise each is made on first use, so a node that mirrors
+    its input's transport advertises only the topics it really feeds.
+    """
+
+    def __init__(self, node: Node, stage: str, namespace: str = "",
+                 channels: Sequence[str] = (), transport: str | None = None) -> None:
+        self._node = node
+        self._stage = stage
+        self._ns = namespace
+        self._pubs: dict[str, object] = {}
+        if transport is not None:
+            for topic in stream_topics(stage, namespace, channels, transport):
+                self._publisher(topic)
+
+    def _publisher(self, topic: str):
+        pub = self._pubs.get(topic)
+        if pub is None:
+            msg_type = SampleFrame if topic == topics.frame_topic(self._stage, self._ns) else SampleBlock
+            pub = self._pubs[topic] = self._node.create_publisher(msg_type, topic, STREAM_QOS)
+        return pub
+
+    @property
+    def publishers(self) -> list:
+        return list(self._pubs.values())
+
+    def publish(self, blocks: Sequence[Block], stamp_ns: int, test_id: str, transport: str) -> None:
+        """Blocks of one period: a frame of them all, or a SampleBlock each (empty ones skipped)."""
+        blocks = [b for b in blocks if b.data.size]
+        if not blocks:
+            return
+        if transport == "frames":
+            self._publisher(topics.frame_topic(self._stage, self._ns)).publish(
+                encode_sample_frame(blocks, stamp_ns, test_id))
+            return
+        for block in blocks:
+            self._publisher(topics.block_topic(self._stage, block.channel_id, self._ns)).publish(
+                encode_sample_block(block, stamp_ns, test_id))
+
+
+BlocksCallback = Callable[[list[Block], int, str, str], None]
+
+
+def subscribe_stream(node: Node, stage: str, namespace: str, channels: Sequence[str],
+                     callback: BlocksCallback) -> list:
+    """Subscribe to a stage's ``channels`` in both transports.
+
+    ``callback(blocks, stamp_ns, test_id, transport)`` gets the blocks of one message, only
+    those of ``channels``.
+    """
+    wanted = set(channels)
+
+    def on_block(cdr: bytes) -> None:
+        block, stamp_ns, test_id = decode_sample_block(cdr)
+        callback([block], stamp_ns, test_id, "blocks")
+
+    def on_frame(cdr: bytes) -> None:
+        blocks, stamp_ns, test_id = decode_sample_frame(cdr)
+        callback([b for b in blocks if b.channel_id in wanted], stamp_ns, test_id, "frames")
+
+    subs = [node.create_subscription(SampleBlock, topics.block_topic(stage, cid, namespace),
+                                     on_block, STREAM_QOS, raw=True) for cid in channels]
+    subs.append(node.create_subscription(SampleFrame, topics.frame_topic(stage, namespace),
+                                         on_frame, STREAM_QOS, raw=True))
+    return subs
