@@ -4,7 +4,10 @@ Baselines are measured in the same process: scipy.signal.filtfilt on the same da
 offline filter.  Keys: ``cfc_msamples_per_s``, ``filtfilt_msamples_per_s``,
 ``cfc_vs_filtfilt`` (ratio of throughputs), ``cfc_stream_lag_ms``, ``cfc_stream_block_ms``
 (mean processing time of one 125-sample block), ``cfc_stream_latency_ms`` (lag plus block
-time, CFC 180 at 12.5 kHz), ``evaluate_ms`` (criteria of 15 channels x 1 s).
+time, CFC 180 at 12.5 kHz), ``cfc_stream_period_ms_per_channel`` / ``..._stacked`` (one
+block period of 15 channels through 15 filters, as per-channel blocks go, or one stacked
+filter, as the filter node runs a frame) and their ratio, ``evaluate_ms`` (criteria of 15
+channels x 1 s).
 """
 from __future__ import annotations
 
@@ -66,6 +69,23 @@ def run() -> dict[str, float]:
     block_ms = (time.perf_counter() - start) / len(blocks) * 1e3
     lag_ms = stream.lag_samples / FS * 1e3
 
+    # one block period of all 15 channels: one filter each (blocks) or one stacked (a frame)
+    singles = [StreamingCfcFilter(FS, 180) for _ in range(N_CHANNELS)]
+    stacked = StreamingCfcFilter(FS, 180)
+    for k, f in enumerate(singles):
+        f.push(data[k, :BLOCK * 2])
+    stacked.push(data[:, :BLOCK * 2])
+    periods = range(BLOCK * 2, N_SAMPLES, BLOCK)
+    start = time.perf_counter()
+    for i in periods:
+        for k, f in enumerate(singles):
+            f.push(data[k, i:i + BLOCK])
+    per_channel_ms = (time.perf_counter() - start) / len(periods) * 1e3
+    start = time.perf_counter()
+    for i in periods:
+        stacked.push(data[:, i:i + BLOCK])
+    stacked_ms = (time.perf_counter() - start) / len(periods) * 1e3
+
     channels = _drop_channels(data)
     evaluate_s = _best_time(lambda: evaluate(channels, FS), 10)
     return {
@@ -75,6 +95,9 @@ def run() -> dict[str, float]:
         "cfc_stream_lag_ms": lag_ms,
         "cfc_stream_block_ms": block_ms,
         "cfc_stream_latency_ms": lag_ms + block_ms,
+        "cfc_stream_period_ms_per_channel": per_channel_ms,
+        "cfc_stream_period_ms_stacked": stacked_ms,
+        "cfc_stream_stacked_speedup": per_channel_ms / stacked_ms,
         "evaluate_ms": evaluate_s * 1e3,
     }
 

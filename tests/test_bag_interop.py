@@ -6,20 +6,22 @@ import time
 from pathlib import Path
 
 import numpy as np
+import pytest
 from diagnostic_msgs.msg import DiagnosticArray
 from mcap.reader import make_reader
 from rclpy.node import Node
 from rclpy.parameter import Parameter
-from rigtwin_interfaces.msg import SampleBlock
+from rigtwin_interfaces.msg import SampleBlock, SampleFrame
 from rosbags.highlevel import AnyReader
 from rosbags.typesys import Stores, get_typestore
 
 from msgs_py import topics
 from msgs_py.blocks import Block
-from msgs_py.cdr import encode_sample_block
+from msgs_py.bags import read_bag
+from msgs_py.cdr import encode_sample_block, encode_sample_frame
 from msgs_py.ros_common import DIAGNOSTICS_QOS, STREAM_QOS
 from rig_nodes.evaluator_node import EvaluatorNode
-from rig_nodes.inprocess import spin_until
+from rig_nodes.inprocess import record_twin, spin_until
 
 BAG = Path(__file__).resolve().parents[1] / "bags" / "drop-3m05-as-tested"
 
@@ -46,23 +48,50 @@ def test_mcap_library_validates_the_file():
     assert count == reader.get_summary().statistics.message_count
 
 
-def test_a_gap_is_reported_on_diagnostics(rclpy_context):
+@pytest.mark.parametrize("transport", ["blocks", "frames"])
+def test_a_gap_is_reported_on_diagnostics(rclpy_context, transport):
     ctx = rclpy_context
     evaluator = EvaluatorNode(context=ctx, parameter_overrides=[
         Parameter("channels", value=["lumbar_fz"])])
     probe = Node("probe", context=ctx)
     seen: list[DiagnosticArray] = []
     probe.create_subscription(DiagnosticArray, topics.DIAGNOSTICS, seen.append, DIAGNOSTICS_QOS)
-    pub_f = probe.create_publisher(SampleBlock, topics.filtered_topic("lumbar_fz"), STREAM_QOS)
+    if transport == "frames":  # a frame of two channels, of which the evaluator takes one
+        pub_f = probe.create_publisher(SampleFrame, topics.frame_topic("filtered"), STREAM_QOS)
+        encode = lambda b: encode_sample_frame(  # noqa: E731
+            [Block("floor_az", "m/s^2", b.sample_rate, b.first_index, b.data), b], 0, "gap-test")
+    else:
+        pub_f = probe.create_publisher(SampleBlock, topics.filtered_topic("lumbar_fz"), STREAM_QOS)
+        encode = lambda b: encode_sample_block(b, 0, "gap-test")  # noqa: E731
     spin_until(ctx, [evaluator, probe], lambda: pub_f.get_subscription_count() > 0, 10)
     for first in (0, 125, 375):  # samples 250..374 never come
-        pub_f.publish(encode_sample_block(Block("lumbar_fz", "N", 12500.0, first,
-                                                np.ones(125)), 0, "gap-test"))
+        pub_f.publish(encode(Block("lumbar_fz", "N", 12500.0, first, np.ones(125))))
     deadline = time.monotonic() + 10
     spin_until(ctx, [evaluator, probe], lambda: bool(seen) or time.monotonic() > deadline, 10)
     for node in (evaluator, probe):
         node.destroy_node()
     assert seen, "no diagnostics message"
+    assert len(seen) == 1  # floor_az is not the evaluator's: no gap of it is reported
     values = {kv.key: kv.value for kv in seen[0].status[0].values}
+    assert values["channel_id"] == "lumbar_fz"
     assert values["expected_index"] == "250" and values["received_index"] == "375"
     assert values["missing_samples"] == "125"
+
+
+def test_a_frames_bag_opens_from_its_embedded_definitions(tmp_path, ros_domain):
+    bag = tmp_path / "frames"
+    record_twin(bag, ["record.duration_s=0.05"], transport="frames", domain_id=ros_domain)
+    store = get_typestore(Stores.ROS2_JAZZY)
+    with AnyReader([bag], default_typestore=store) as reader:
+        conn = next(c for c in reader.connections if c.topic == "/rig/frames/filtered")
+        assert conn.msgtype == "rigtwin_interfaces/msg/SampleFrame"
+        msgs = [reader.deserialize(raw, conn.msgtype)
+                for _, _, raw in reader.messages(connections=[conn])]
+    assert all(len(m.channel_ids) == len(m.sample_counts) for m in msgs)
+    assert sum(int(m.sample_counts[list(m.channel_ids).index("lumbar_fz")]) for m in msgs) == (
+        read_bag(bag).filtered.n_samples)
+    with open(next(bag.glob("*.mcap")), "rb") as f:
+        reader = make_reader(f, validate_crcs=True)
+        assert "rigtwin_interfaces/msg/SampleFrame" in {
+            s.name for s in reader.get_summary().schemas.values()}
+        assert sum(1 for _ in reader.iter_messages()) == reader.get_summary().statistics.message_count
