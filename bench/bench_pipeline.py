@@ -25,7 +25,8 @@ def run_once(tmp: Path, duration_s: float, block_period_s: float = 0.010,
     t0 = time.monotonic()
     try:
         graph.start("recorder", "rig_nodes", "recorder", {"output": str(bag),
-                                                           "stop_after_final": True})
+                                                           "stop_after_final": True,
+                                                           "expect_stages": ["raw", "filtered"]})
         graph.start("evaluator", "rig_nodes", "evaluator", {
             "exit_when_done": True, "report_subscribers": RECORDER_REPORT_SUBSCRIPTIONS})
         graph.start("cfc_filter", "rig_nodes", "cfc_filter", {"transport": transport})

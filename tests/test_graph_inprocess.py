@@ -120,3 +120,44 @@ def test_player_replays_a_frames_bag_as_recorded(rclpy_context, ros_domain, tmp_
         assert a.first_index == b.first_index and set(a.channels) == set(b.channels)
         for cid in a.channels:
             np.testing.assert_array_equal(a.channels[cid], b.channels[cid])
+
+
+def test_recorder_waits_for_an_expected_stage_whose_publisher_comes_late(rclpy_context,
+                                                                          tmp_path):
+    """The final report and END can come before a stage's publisher is even discovered: with
+    expect_stages the bag stays open for that stage."""
+    from rclpy.node import Node
+    from rigtwin_interfaces.msg import CriteriaReport, SampleFrame, TestEvent
+
+    from msgs_py.blocks import Block
+    from msgs_py.cdr import encode_sample_frame
+    from msgs_py.ros_codecs import event_to_msg
+    from msgs_py.ros_common import LATCHED_QOS, STREAM_QOS
+
+    ctx = rclpy_context
+    recorder = RecorderNode(context=ctx, parameter_overrides=_params(
+        output=str(tmp_path / "bag"), stop_after_final=True, channels=["lumbar_fz"],
+        expect_stages=["raw", "filtered"]))
+    probe = Node("probe", context=ctx)
+
+    def frame(stage_filter: int) -> bytes:
+        return encode_sample_frame([Block("lumbar_fz", "N", 12500.0, 0, np.arange(250.0),
+                                          stage_filter, 180 if stage_filter else 0)], 0, "late")
+
+    raw = probe.create_publisher(SampleFrame, topics.frame_topic("raw"), STREAM_QOS)
+    events = probe.create_publisher(TestEvent, topics.events_topic(), LATCHED_QOS)
+    report = probe.create_publisher(CriteriaReport, topics.criteria_topic(), LATCHED_QOS)
+    raw.publish(frame(0))
+    events.publish(event_to_msg("end", 0, "late", "none", 250 / 12500.0, 12500.0))
+    report.publish(CriteriaReport(test_id="late", final=True))
+    # the raw stage is whole and the report final; the filtered stage has not even a publisher
+    assert not spin_until(ctx, [recorder, probe], lambda: recorder.done, 1.5)
+    assert recorder.seen_final == {"criteria"}
+    filtered = probe.create_publisher(SampleFrame, topics.frame_topic("filtered"), STREAM_QOS)
+    filtered.publish(frame(1))
+    assert spin_until(ctx, [recorder, probe], lambda: recorder.done, 8)
+    recorder.close()
+    for node in (recorder, probe):
+        node.destroy_node()
+    contents = read_bag(tmp_path / "bag")
+    np.testing.assert_array_equal(contents.filtered.channels["lumbar_fz"], np.arange(250.0))

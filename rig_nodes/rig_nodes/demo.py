@@ -53,7 +53,7 @@ def run_demo(out: Path, paced: bool = True, timeout: float = 120.0,
             compare = reference is not None
             graph.start("recorder", "rig_nodes", "recorder",
                         {"output": str(bag_path), "stop_after_final": True,
-                         "wait_for_comparison": compare})
+                         "wait_for_comparison": compare, "expect_stages": ["raw", "filtered"]})
             if compare:
                 graph.start("comparator", "rig_nodes", "comparator",
                             {"report_dir": str(tmp / "comparison"), "exit_when_done": True,

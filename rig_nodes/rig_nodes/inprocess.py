@@ -47,7 +47,7 @@ def record_twin(bag: Path, overrides: list[str], *, seed: int = 0, noise: bool =
     rclpy.init(context=context, domain_id=domain_id)
     try:
         recorder = RecorderNode(context=context, parameter_overrides=params(
-            output=str(bag), stop_after_final=True))
+            output=str(bag), stop_after_final=True, expect_stages=["raw", "filtered"]))
         evaluator = EvaluatorNode(context=context)
         cfc = CfcFilterNode(context=context, parameter_overrides=params(transport=transport))
         sim = SimulatorNode(context=context, parameter_overrides=params(

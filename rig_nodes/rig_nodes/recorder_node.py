@@ -34,6 +34,10 @@ class RecorderNode(Node):
             description="finalise the bag after the final criteria report"))
         p("wait_for_comparison", False, ParameterDescriptor(
             description="with stop_after_final: also wait for the final comparison report"))
+        p("expect_stages", [""], ParameterDescriptor(
+            description="with stop_after_final: stages (raw, filtered) that must reach END in "
+                        "either transport before the bag closes, even if their publisher is "
+                        "not discovered yet"))
         g = lambda name: self.get_parameter(name).value  # noqa: E731
         output = g("output")
         if not output:
@@ -50,9 +54,15 @@ class RecorderNode(Node):
         # test is whole
         self.next_index: dict[str, dict[str, int]] = {}
         self.end_index: int | None = None
+        self.channels = list(g("channels"))
+        stages = [s for s in g("expect_stages") if s]
+        unknown = [s for s in stages if s not in topics.STAGES]
+        if unknown:
+            raise ValueError(f"parameter expect_stages: {unknown[0]!r} is not raw or filtered")
+        self.expected = [(ns, stage) for ns in g("namespaces") for stage in stages]
         for ns in g("namespaces"):
             for stage in topics.STAGES:
-                for cid in g("channels"):
+                for cid in self.channels:
                     self._record(topics.block_topic(stage, cid, ns), SampleBlock,
                                  interfaces.SAMPLE_BLOCK, STREAM_QOS)
                 self._record(topics.frame_topic(stage, ns), SampleFrame, interfaces.SAMPLE_FRAME,
@@ -104,16 +114,22 @@ class RecorderNode(Node):
         # The recorder may be the last in the graph to catch up: the final report can overtake
         # blocks still on their way, and a publisher may match it late (the streams are
         # latched, so its data still comes). The bag closes once every stream that has a
-        # publisher in the graph reached END, or, failing that, after GIVE_UP_S of silence.
+        # publisher in the graph, and every expected stage, reached END, or, failing that,
+        # after GIVE_UP_S of silence.
         quiet = time.monotonic() - self._last_write
         live = [t for t in self.next_index if self.count_publishers(t) > 0]
-        whole = self.end_index is not None and all(
-            self.next_index[t] and min(self.next_index[t].values()) >= self.end_index
-            for t in live)
+        whole = self.end_index is not None and all(map(self._reached_end, live)) and all(
+            self._reached_end(topics.frame_topic(stage, ns))
+            or all(self._reached_end(topics.block_topic(stage, c, ns)) for c in self.channels)
+            for ns, stage in self.expected)
         if (whole and quiet > self.QUIET_S) or quiet > self.GIVE_UP_S:
             if not whole:
                 self.get_logger().warning("closing the bag with streams short of the END event")
             self.done = True
+
+    def _reached_end(self, topic: str) -> bool:
+        reached = self.next_index[topic]
+        return bool(reached) and min(reached.values()) >= self.end_index
 
     def close(self) -> None:
         if not self._closed:
