@@ -22,6 +22,7 @@ from msgs_py.cdr import encode_sample_block, encode_sample_frame
 from msgs_py.ros_common import DIAGNOSTICS_QOS, STREAM_QOS
 from rig_nodes.evaluator_node import EvaluatorNode
 from rig_nodes.inprocess import record_twin, spin_until
+from rig_nodes.recorder_node import RecorderNode
 
 BAG = Path(__file__).resolve().parents[1] / "bags" / "drop-3m05-as-tested"
 
@@ -48,11 +49,17 @@ def test_mcap_library_validates_the_file():
     assert count == reader.get_summary().statistics.message_count
 
 
+@pytest.mark.parametrize("consumer", ["evaluator", "recorder"])
 @pytest.mark.parametrize("transport", ["blocks", "frames"])
-def test_a_gap_is_reported_on_diagnostics(rclpy_context, transport):
+def test_a_gap_is_reported_on_diagnostics(rclpy_context, tmp_path, transport, consumer):
     ctx = rclpy_context
-    evaluator = EvaluatorNode(context=ctx, parameter_overrides=[
-        Parameter("channels", value=["lumbar_fz"])])
+    if consumer == "evaluator":
+        node = EvaluatorNode(context=ctx, parameter_overrides=[
+            Parameter("channels", value=["lumbar_fz"])])
+    else:
+        node = RecorderNode(context=ctx, parameter_overrides=[
+            Parameter("channels", value=["lumbar_fz"]),
+            Parameter("output", value=str(tmp_path / "bag"))])
     probe = Node("probe", context=ctx)
     seen: list[DiagnosticArray] = []
     probe.create_subscription(DiagnosticArray, topics.DIAGNOSTICS, seen.append, DIAGNOSTICS_QOS)
@@ -63,17 +70,24 @@ def test_a_gap_is_reported_on_diagnostics(rclpy_context, transport):
     else:
         pub_f = probe.create_publisher(SampleBlock, topics.filtered_topic("lumbar_fz"), STREAM_QOS)
         encode = lambda b: encode_sample_block(b, 0, "gap-test")  # noqa: E731
-    spin_until(ctx, [evaluator, probe], lambda: pub_f.get_subscription_count() > 0, 10)
+    spin_until(ctx, [node, probe], lambda: pub_f.get_subscription_count() > 0, 10)
     for first in (0, 125, 375):  # samples 250..374 never come
         pub_f.publish(encode(Block("lumbar_fz", "N", 12500.0, first, np.ones(125))))
-    deadline = time.monotonic() + 10
-    spin_until(ctx, [evaluator, probe], lambda: bool(seen) or time.monotonic() > deadline, 10)
-    for node in (evaluator, probe):
+    # the recorder records the frame whole: floor_az misses the same samples; the evaluator
+    # does not take floor_az
+    expected = 2 if (consumer, transport) == ("recorder", "frames") else 1
+    spin_until(ctx, [node, probe], lambda: len(seen) >= expected, 10)
+    spin_until(ctx, [node, probe], lambda: False, 0.3)  # nothing more comes
+    if consumer == "recorder":
+        node.close()
+    for node in (node, probe):
         node.destroy_node()
-    assert seen, "no diagnostics message"
-    assert len(seen) == 1  # floor_az is not the evaluator's: no gap of it is reported
-    values = {kv.key: kv.value for kv in seen[0].status[0].values}
-    assert values["channel_id"] == "lumbar_fz"
+    assert len(seen) == expected
+    assert {m.status[0].name for m in seen} == {f"/{consumer}"}
+    gaps = {kv.value: {kv.key: kv.value for kv in m.status[0].values}
+            for m in seen for kv in m.status[0].values if kv.key == "channel_id"}
+    assert set(gaps) == ({"lumbar_fz", "floor_az"} if expected == 2 else {"lumbar_fz"})
+    values = gaps["lumbar_fz"]
     assert values["expected_index"] == "250" and values["received_index"] == "375"
     assert values["missing_samples"] == "125"
 

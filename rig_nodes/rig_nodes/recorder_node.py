@@ -13,11 +13,12 @@ from rigtwin_interfaces.msg import (ComparisonReport, CriteriaReport, SampleBloc
                                     TestEvent)
 
 from msgs_py import interfaces, topics
+from msgs_py.assembly import Gap
 from msgs_py.bags import BagWriter
 from msgs_py.catalogue import DROP_RIG_CHANNELS
 from msgs_py.cdr import decode_sample_block, decode_sample_frame
 from msgs_py.ros_codecs import event_name
-from msgs_py.ros_common import DIAGNOSTICS_QOS, LATCHED_QOS, STREAM_QOS, run_node
+from msgs_py.ros_common import DIAGNOSTICS_QOS, LATCHED_QOS, STREAM_QOS, GapReporter, run_node
 
 
 class RecorderNode(Node):
@@ -43,6 +44,7 @@ class RecorderNode(Node):
         if not output:
             raise ValueError("parameter output: the bag path is required")
         self.bag = BagWriter(output, overwrite=bool(g("overwrite")))
+        self.gaps = GapReporter(self)
         self.stop_after_final = bool(g("stop_after_final"))
         self.need = {"criteria"} | ({"comparison"} if g("wait_for_comparison") else set())
         self.seen_final: set[str] = set()
@@ -95,7 +97,13 @@ class RecorderNode(Node):
             if decode is not None:
                 reached = self.next_index[topic]
                 for block in decode(cdr):
-                    reached[block.channel_id] = max(reached.get(block.channel_id, -(2**62)),
+                    expected = reached.get(block.channel_id)
+                    # samples missing from the recording (a block starting before the expected
+                    # index is a repeat or the next test, not a loss)
+                    if expected is not None and block.first_index > expected:
+                        self.gaps.report(Gap(block.channel_id, expected, block.first_index),
+                                         topic)
+                    reached[block.channel_id] = max(expected if expected is not None else -(2**62),
                                                     block.first_index + block.data.size)
         self.create_subscription(msg_cls, topic, write, qos, raw=True)
 

@@ -211,19 +211,19 @@ def _dtw_steps(x, y, radius):
         xi = x[i]
         # Row 0 starts from a zero-cost origin so that (0, 0) costs exactly its local cost.
         horizontal = 0.0 if i == 0 else np.inf
+        row = steps[i]
         for k in range(k_lo, k_hi + 1):
             diff = xi - y[k + offset]
             vertical = prev[k + 1]
             diagonal = prev[k]
-            # Equal costs go to vertical, then horizontal, then diagonal.  Selects rather than
-            # branches: on noisy signals the winning step is unpredictable.
+            # Equal costs go to vertical, then horizontal, then diagonal.  The cost is the plain
+            # minimum (ties have one value) and the step code is arithmetic, not branches: on
+            # noisy signals the winning step is unpredictable.
             take_horizontal = (horizontal < vertical) & (horizontal <= diagonal)
-            take_diagonal = diagonal < vertical
-            best_vd = diagonal if take_diagonal else vertical
-            best = horizontal if take_horizontal else best_vd
-            horizontal = best + diff * diff
+            take_diagonal = (diagonal < vertical) & ~take_horizontal
+            horizontal = min(horizontal, min(diagonal, vertical)) + diff * diff
             cur[k] = horizontal
-            steps[i, k] = 1 if take_horizontal else (2 if take_diagonal else 0)
+            row[k] = np.int8(take_horizontal) + np.int8(2) * np.int8(take_diagonal)
         # Right of this row's band the buffer still holds row i - 2: mark it outside the band.
         for k in range(k_hi + 1, width + 1):
             cur[k] = np.inf
