@@ -2,7 +2,6 @@
 definitions only, and the mcap library with its CRC checks; gaps reach /diagnostics."""
 from __future__ import annotations
 
-import time
 from pathlib import Path
 
 import numpy as np

@@ -19,6 +19,7 @@ from rosbags.rosbag2 import StoragePlugin, Writer
 from . import interfaces, topics
 from .assembly import ChannelAssembler, Gap, add_block, overlapping
 from .blocks import EVENT_NAMES, Block
+from .cdr import decode_blocks
 from .channelset import ChannelSet
 
 
@@ -172,16 +173,19 @@ def read_bag(path: str | os.PathLike, namespace: str = "") -> BagContents:
             wanted = [c for c in reader.connections if c.topic.startswith(prefix + "/rig/")]
             for conn, _stamp_ns, raw in reader.messages(connections=wanted):
                 out.topics[conn.topic] = out.topics.get(conn.topic, 0) + 1
-                msg = reader.deserialize(raw, conn.msgtype)
                 if conn.msgtype in (interfaces.SAMPLE_BLOCK, interfaces.SAMPLE_FRAME):
                     stage = topics.stage_of(conn.topic)
                     if stage is None:
                         continue
-                    for block in blocks_of_message(msg, conn.msgtype):
+                    # the sample messages are read with the nodes' own CDR codec
+                    blocks, _, _ = decode_blocks(raw, conn.msgtype == interfaces.SAMPLE_FRAME)
+                    for block in blocks:
                         gap = add_block(assemblers[stage], block)
                         if gap is not None:
                             out.gaps.append(gap)
-                elif conn.msgtype == interfaces.TEST_EVENT:
+                    continue
+                msg = reader.deserialize(raw, conn.msgtype)
+                if conn.msgtype == interfaces.TEST_EVENT:
                     out.events[EVENT_NAMES[msg.event]] = float(msg.test_time)
                     out.test_id, out.scenario = msg.test_id, msg.scenario
                 elif conn.msgtype == interfaces.CRITERIA_REPORT and (msg.final or not out.criteria_final):
@@ -195,23 +199,6 @@ def read_bag(path: str | os.PathLike, namespace: str = "") -> BagContents:
     out.raw = _to_channelset(assemblers["raw"], path)
     out.filtered = _to_channelset(assemblers["filtered"], path)
     return out
-
-
-def blocks_of_message(msg: Any, msgtype: str) -> list[Block]:
-    """The blocks of a deserialised SampleBlock or SampleFrame (rosbags or rclpy message)."""
-    if msgtype == interfaces.SAMPLE_BLOCK:
-        return [Block(msg.channel_id, msg.unit, msg.sample_rate, int(msg.first_sample_index),
-                      np.asarray(msg.data, dtype=np.float64), int(msg.filter_type),
-                      int(msg.cfc_class))]
-    data = np.asarray(msg.data, dtype=np.float64)
-    ends = np.cumsum(np.asarray(msg.sample_counts, dtype=np.int64))
-    if len(ends) and ends[-1] != data.size:
-        raise BagError(f"SampleFrame of {ends[-1]} samples holds {data.size}")
-    return [Block(cid, unit, msg.sample_rate, int(first), data[end - count:end], int(ftype),
-                  int(cfc))
-            for cid, unit, first, count, end, ftype, cfc in zip(
-                msg.channel_ids, msg.units, msg.first_sample_indices, msg.sample_counts, ends,
-                msg.filter_types, msg.cfc_classes)]
 
 
 def criterion_dict(c: Any) -> dict:

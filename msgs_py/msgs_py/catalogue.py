@@ -84,3 +84,12 @@ def channel(channel_id: str) -> Channel:
         return CATALOGUE[channel_id]
     except KeyError:
         raise KeyError(f"unknown channel {channel_id!r}") from None
+
+
+def check_channels(channel_ids, what: str = "channels") -> list[str]:
+    """The ids as a list if each is in the catalogue; ValueError naming ``what`` otherwise."""
+    ids = list(channel_ids)
+    unknown = [c for c in ids if c not in CATALOGUE]
+    if unknown:
+        raise ValueError(f"{what}: unknown channel(s) {', '.join(unknown)}")
+    return ids

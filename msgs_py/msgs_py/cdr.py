@@ -168,6 +168,14 @@ def decode_sample_block(buf: bytes | memoryview) -> tuple[Block, int, str]:
     return Block(channel_id, unit, rate, first, data, ftype, cfc), stamp_ns, test_id
 
 
+def decode_blocks(buf: bytes | memoryview, frame: bool) -> tuple[list[Block], int, str]:
+    """(blocks, header stamp in ns, test id) of a SampleFrame (``frame``) or a SampleBlock."""
+    if frame:
+        return decode_sample_frame(buf)
+    block, stamp_ns, test_id = decode_sample_block(buf)
+    return [block], stamp_ns, test_id
+
+
 def encode_sample_frame(blocks: Sequence[Block], stamp_ns: int, test_id: str,
                         frame_id: str = "rig") -> bytes:
     """CDR bytes of a SampleFrame holding ``blocks`` (one sample rate, any lengths)."""

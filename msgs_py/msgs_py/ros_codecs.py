@@ -30,11 +30,6 @@ def block_to_msg(block: Block, stamp_ns: int, test_id: str) -> SampleBlock:
     return msg
 
 
-def block_from_msg(msg: SampleBlock) -> Block:
-    return Block(msg.channel_id, msg.unit, msg.sample_rate, int(msg.first_sample_index),
-                 np.frombuffer(msg.data, dtype=np.float64), msg.filter_type, msg.cfc_class)
-
-
 def event_to_msg(event: str, stamp_ns: int, test_id: str, scenario: str, test_time: float,
                  sample_rate: float) -> TestEvent:
     msg = TestEvent()

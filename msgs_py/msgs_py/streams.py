@@ -19,7 +19,7 @@ from rigtwin_interfaces.msg import SampleBlock, SampleFrame
 
 from . import topics
 from .blocks import Block
-from .cdr import decode_sample_block, decode_sample_frame, encode_sample_block, encode_sample_frame
+from .cdr import decode_blocks, encode_sample_block, encode_sample_frame
 from .ros_common import STREAM_QOS
 
 TRANSPORTS = ("blocks", "frames")
@@ -39,67 +39,57 @@ def stream_topics(stage: str, namespace: str, channels: Iterable[str], transport
 
 
 class StreamPublisher:
-    """Publishes one stage's blocks in either transport.
+    """Publishes one stage's ``channels`` in ``transport``; the publishers exist from the start,
+    so a node can wait for its subscribers to match."""
 
-    Given ``channels`` and ``transport``, the publishers exist from the start (a node can wait
-    for its subscribers to match); otherwise each is made on first use, so a node that mirrors
-    its input's transport advertises only the topics it really feeds.
-    """
-
-    def __init__(self, node: Node, stage: str, namespace: str = "",
-                 channels: Sequence[str] = (), transport: str | None = None) -> None:
-        self._node = node
-        self._stage = stage
-        self._ns = namespace
-        self._pubs: dict[str, object] = {}
-        if transport is not None:
-            for topic in stream_topics(stage, namespace, channels, transport):
-                self._publisher(topic)
-
-    def _publisher(self, topic: str):
-        pub = self._pubs.get(topic)
-        if pub is None:
-            msg_type = SampleFrame if topic == topics.frame_topic(self._stage, self._ns) else SampleBlock
-            pub = self._pubs[topic] = self._node.create_publisher(msg_type, topic, STREAM_QOS)
-        return pub
+    def __init__(self, node: Node, stage: str, namespace: str, channels: Sequence[str],
+                 transport: str) -> None:
+        self.transport = check_transport(transport)
+        self._frame_pub = None
+        self._block_pubs: dict[str, object] = {}  # channel id -> its SampleBlock publisher
+        if transport == "frames":
+            self._frame_pub = node.create_publisher(
+                SampleFrame, topics.frame_topic(stage, namespace), STREAM_QOS)
+        else:
+            self._block_pubs = {cid: node.create_publisher(
+                SampleBlock, topics.block_topic(stage, cid, namespace), STREAM_QOS)
+                for cid in channels}
 
     @property
     def publishers(self) -> list:
-        return list(self._pubs.values())
+        return [self._frame_pub] if self._frame_pub is not None else list(
+            self._block_pubs.values())
 
-    def publish(self, blocks: Sequence[Block], stamp_ns: int, test_id: str, transport: str) -> None:
+    def publish(self, blocks: Sequence[Block], stamp_ns: int, test_id: str) -> None:
         """Blocks of one period: a frame of them all, or a SampleBlock each (empty ones skipped)."""
         blocks = [b for b in blocks if b.data.size]
         if not blocks:
             return
-        if transport == "frames":
-            self._publisher(topics.frame_topic(self._stage, self._ns)).publish(
-                encode_sample_frame(blocks, stamp_ns, test_id))
+        if self._frame_pub is not None:
+            self._frame_pub.publish(encode_sample_frame(blocks, stamp_ns, test_id))
             return
         for block in blocks:
-            self._publisher(topics.block_topic(self._stage, block.channel_id, self._ns)).publish(
-                encode_sample_block(block, stamp_ns, test_id))
+            self._block_pubs[block.channel_id].publish(encode_sample_block(block, stamp_ns, test_id))
 
 
-BlocksCallback = Callable[[list[Block], int, str, str], None]
+BlocksCallback = Callable[[list[Block], int, str], None]
 
 
 def subscribe_stream(node: Node, stage: str, namespace: str, channels: Sequence[str],
                      callback: BlocksCallback) -> list:
     """Subscribe to a stage's ``channels`` in both transports.
 
-    ``callback(blocks, stamp_ns, test_id, transport)`` gets the blocks of one message, only
-    those of ``channels``.
+    ``callback(blocks, stamp_ns, test_id)`` gets the blocks of one message, only those of
+    ``channels``.
     """
     wanted = set(channels)
 
     def on_block(cdr: bytes) -> None:
-        block, stamp_ns, test_id = decode_sample_block(cdr)
-        callback([block], stamp_ns, test_id, "blocks")
+        callback(*decode_blocks(cdr, frame=False))
 
     def on_frame(cdr: bytes) -> None:
-        blocks, stamp_ns, test_id = decode_sample_frame(cdr)
-        callback([b for b in blocks if b.channel_id in wanted], stamp_ns, test_id, "frames")
+        blocks, stamp_ns, test_id = decode_blocks(cdr, frame=True)
+        callback([b for b in blocks if b.channel_id in wanted], stamp_ns, test_id)
 
     subs = [node.create_subscription(SampleBlock, topics.block_topic(stage, cid, namespace),
                                      on_block, STREAM_QOS, raw=True) for cid in channels]

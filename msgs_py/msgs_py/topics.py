@@ -19,18 +19,22 @@ def filtered_topic(channel_id: str, namespace: str = "") -> str:
     return join_namespace(namespace, f"{FILTERED_PREFIX}/{channel_id}")
 
 
+def check_stage(stage: str, what: str = "stage") -> str:
+    """``stage`` if it is 'raw' or 'filtered'; ValueError naming ``what`` otherwise."""
+    if stage not in STAGES:
+        raise ValueError(f"{what}: {stage!r} is not 'raw' or 'filtered'")
+    return stage
+
+
 def frame_topic(stage: str, namespace: str = "") -> str:
     """The topic of one stage's multi-channel frames (the alternative to per-channel blocks)."""
-    if stage not in STAGES:
-        raise ValueError(f"stage {stage!r} is not one of {STAGES}")
-    return join_namespace(namespace, f"{FRAMES_PREFIX}/{stage}")
+    return join_namespace(namespace, f"{FRAMES_PREFIX}/{check_stage(stage)}")
 
 
 def block_topic(stage: str, channel_id: str, namespace: str = "") -> str:
     """The per-channel sample-block topic of a stage."""
-    if stage not in STAGES:
-        raise ValueError(f"stage {stage!r} is not one of {STAGES}")
-    return raw_topic(channel_id, namespace) if stage == "raw" else filtered_topic(channel_id, namespace)
+    topic_of = raw_topic if check_stage(stage) == "raw" else filtered_topic
+    return topic_of(channel_id, namespace)
 
 
 def events_topic(namespace: str = "") -> str:

@@ -171,12 +171,6 @@ def cfc_filter(x: np.ndarray, fs: float, cfc: int = 180, variant: str = "sae",
     return np.moveaxis(np.ascontiguousarray(out), -1, axis)
 
 
-def pole_radius(cfc: int, fs: float, variant: str = "sae") -> float:
-    """Radius of the complex pole pair of one pass (sqrt of the J211 coefficient -b2)."""
-    _, a = cfc_coefficients(cfc, fs, variant)
-    return math.sqrt(a[2])
-
-
 def default_lag_samples(cfc: int, fs: float, variant: str = "sae") -> int:
     """Lag that leaves at most ~STREAM_TOLERANCE x full scale of backward start-up error.
 

@@ -61,9 +61,7 @@ class ComparatorNode(Node):
         p("report_subscribers", 0, ParameterDescriptor(
             description="with exit_when_done: subscriptions the final report must reach first"))
         g = lambda name: self.get_parameter(name).value  # noqa: E731
-        stage = g("stage")
-        if stage not in ("filtered", "raw"):
-            raise ValueError(f"parameter stage: {stage!r} is not 'filtered' or 'raw'")
+        stage = topics.check_stage(g("stage"), "parameter stage")
         self.channels = list(g("channels"))
         if not self.channels:
             raise ValueError("parameter channels: at least one channel is needed")
@@ -78,7 +76,7 @@ class ComparatorNode(Node):
                                          LATCHED_QOS)
         for side, ns in (("test", g("namespace")), ("reference", g("reference_namespace"))):
             subscribe_stream(self, stage, ns, self.channels,
-                             lambda blocks, _stamp, test_id, _tr, s=side: self.on_blocks(
+                             lambda blocks, _stamp, test_id, s=side: self.on_blocks(
                                  s, blocks, test_id))
             self.create_subscription(TestEvent, topics.events_topic(ns),
                                      lambda m, s=side: self.on_event(s, m), LATCHED_QOS)

@@ -10,7 +10,7 @@ from rigtwin_interfaces.msg import CriteriaReport, TestEvent
 
 from msgs_py import topics
 from msgs_py.assembly import ChannelAssembler, add_block, overlapping
-from msgs_py.catalogue import CATALOGUE, DROP_RIG_CHANNELS
+from msgs_py.catalogue import DROP_RIG_CHANNELS, check_channels
 from msgs_py.blocks import Block
 from msgs_py.ros_codecs import criteria_to_msg, event_name
 from msgs_py.ros_common import LATCHED_QOS, GapReporter, run_node, stop_soon
@@ -36,13 +36,8 @@ class EvaluatorNode(Node):
             description="with exit_when_done: subscriptions the final report must reach first"))
         g = lambda name: self.get_parameter(name).value  # noqa: E731
         ns, source = g("namespace"), g("source")
-        if source not in ("filtered", "raw"):
-            raise ValueError(f"parameter source: {source!r} is not 'filtered' or 'raw'")
-        channels = list(g("channels"))
-        unknown = [c for c in channels if c not in CATALOGUE]
-        if unknown:
-            raise ValueError(f"parameter channels: unknown channel(s) {', '.join(unknown)}")
-        self.channels = channels
+        topics.check_stage(source, "parameter source")
+        channels = self.channels = check_channels(g("channels"), "parameter channels")
         self.report_path = g("report_path")
         self.final_timeout = float(g("final_timeout"))
         self.exit_when_done = bool(g("exit_when_done"))
@@ -64,7 +59,7 @@ class EvaluatorNode(Node):
         self.changed = False
         self._next_running = 0.0
 
-    def on_blocks(self, blocks: list[Block], _stamp_ns: int, test_id: str, _transport: str) -> None:
+    def on_blocks(self, blocks: list[Block], _stamp_ns: int, test_id: str) -> None:
         for block in blocks:
             gap = add_block(self.assemblers, block)
             if gap is not None:

@@ -15,10 +15,10 @@ from rigtwin_interfaces.msg import TestEvent
 from msgs_py import topics
 from msgs_py.assembly import Gap
 from msgs_py.blocks import FILTER_TYPES, Block
-from msgs_py.catalogue import CATALOGUE, DROP_RIG_CHANNELS, CFC_CLASSES
+from msgs_py.catalogue import CATALOGUE, CFC_CLASSES, DROP_RIG_CHANNELS, check_channels
 from msgs_py.ros_codecs import event_name
 from msgs_py.ros_common import LATCHED_QOS, GapReporter, run_node
-from msgs_py.streams import StreamPublisher, check_transport, subscribe_stream
+from msgs_py.streams import StreamPublisher, subscribe_stream
 
 from .cfc import StreamingCfcFilter, warm_up
 
@@ -85,15 +85,12 @@ class CfcFilterNode(Node):
         overrides = [s for s in self.get_parameter("channel_cfc").value if s]
         self.classes = parse_channel_classes(overrides, default)
         ns = self.get_parameter("namespace").value
-        channels = list(self.get_parameter("channels").value)
-        unknown = [c for c in channels if c not in CATALOGUE]
-        if unknown:
-            raise ValueError(f"parameter channels: unknown channel(s) {', '.join(unknown)}")
-        self.transport = check_transport(self.get_parameter("transport").value)
+        channels = check_channels(self.get_parameter("channels").value, "parameter channels")
         self.gaps = GapReporter(self)
         # key: the channel ids a filter runs over (one, or a frame's aligned channels of a class)
         self.streams: dict[tuple[str, ...], _Stream] = {}
-        self.out = StreamPublisher(self, "filtered", ns, channels, self.transport)
+        self.out = StreamPublisher(self, "filtered", ns, channels,
+                                   self.get_parameter("transport").value)
         self.subs = subscribe_stream(self, "raw", ns, channels, self.on_blocks)
         self.create_subscription(TestEvent, topics.events_topic(ns), self.on_event, LATCHED_QOS)
         self.end_index: int | None = None
@@ -108,7 +105,7 @@ class CfcFilterNode(Node):
             groups.setdefault(key, []).append(block)
         return list(groups.values())
 
-    def on_blocks(self, blocks: list[Block], stamp_ns: int, test_id: str, _transport: str) -> None:
+    def on_blocks(self, blocks: list[Block], stamp_ns: int, test_id: str) -> None:
         out: list[Block] = []
         for group in self._aligned_groups(blocks):
             key = tuple(b.channel_id for b in group)
@@ -124,7 +121,7 @@ class CfcFilterNode(Node):
             stream.next_in = first + group[0].data.size
             data = group[0].data if len(group) == 1 else np.stack([b.data for b in group])
             out += stream.output(stream.filter.push(data))
-        self.out.publish(out, stamp_ns, test_id, self.transport)
+        self.out.publish(out, stamp_ns, test_id)
         self._flush_complete(stamp_ns)
 
     def on_event(self, msg: TestEvent) -> None:
@@ -144,7 +141,7 @@ class CfcFilterNode(Node):
         if not done:
             return
         tails = [b for key in done for b in self.streams[key].output(self.streams[key].filter.flush())]
-        self.out.publish(tails, stamp_ns, self.streams[done[0]].test_id, self.transport)
+        self.out.publish(tails, stamp_ns, self.streams[done[0]].test_id)
         for key in done:
             del self.streams[key]
 

@@ -16,7 +16,7 @@ from msgs_py import interfaces, topics
 from msgs_py.assembly import Gap
 from msgs_py.bags import BagWriter
 from msgs_py.catalogue import DROP_RIG_CHANNELS
-from msgs_py.cdr import decode_sample_block, decode_sample_frame
+from msgs_py.cdr import decode_blocks
 from msgs_py.ros_codecs import event_name
 from msgs_py.ros_common import DIAGNOSTICS_QOS, LATCHED_QOS, STREAM_QOS, GapReporter, run_node
 
@@ -57,10 +57,7 @@ class RecorderNode(Node):
         self.next_index: dict[str, dict[str, int]] = {}
         self.end_index: int | None = None
         self.channels = list(g("channels"))
-        stages = [s for s in g("expect_stages") if s]
-        unknown = [s for s in stages if s not in topics.STAGES]
-        if unknown:
-            raise ValueError(f"parameter expect_stages: {unknown[0]!r} is not raw or filtered")
+        stages = [topics.check_stage(s, "parameter expect_stages") for s in g("expect_stages") if s]
         self.expected = [(ns, stage) for ns in g("namespaces") for stage in stages]
         for ns in g("namespaces"):
             for stage in topics.STAGES:
@@ -84,9 +81,9 @@ class RecorderNode(Node):
                      DIAGNOSTICS_QOS)
 
     def _record(self, topic: str, msg_cls, msgtype: str, qos) -> None:
-        decode = {interfaces.SAMPLE_BLOCK: lambda cdr: [decode_sample_block(cdr)[0]],
-                  interfaces.SAMPLE_FRAME: lambda cdr: decode_sample_frame(cdr)[0]}.get(msgtype)
-        if decode is not None:
+        samples = msgtype in (interfaces.SAMPLE_BLOCK, interfaces.SAMPLE_FRAME)
+        frame = msgtype == interfaces.SAMPLE_FRAME
+        if samples:
             self.next_index[topic] = {}
 
         def write(cdr: bytes) -> None:
@@ -94,9 +91,9 @@ class RecorderNode(Node):
                 return
             self.bag.write_cdr(topic, msgtype, time.time_ns(), cdr)
             self._last_write = time.monotonic()
-            if decode is not None:
+            if samples:
                 reached = self.next_index[topic]
-                for block in decode(cdr):
+                for block in decode_blocks(cdr, frame)[0]:
                     expected = reached.get(block.channel_id)
                     # samples missing from the recording (a block starting before the expected
                     # index is a repeat or the next test, not a loss)

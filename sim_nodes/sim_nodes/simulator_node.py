@@ -16,7 +16,7 @@ from msgs_py import topics
 from msgs_py.blocks import block_size_for, iter_blocks
 from msgs_py.ros_codecs import event_to_msg
 from msgs_py.ros_common import LATCHED_QOS, run_node, stop_soon
-from msgs_py.streams import StreamPublisher, check_transport, stream_topics
+from msgs_py.streams import StreamPublisher, stream_topics
 
 from .solver import load_scenario, simulate
 
@@ -64,9 +64,9 @@ class SimulatorNode(Node):
         if not self.block_period > 0:
             raise ValueError("parameter block_period must be > 0")
         self.block_size = block_size_for(chset.fs, self.block_period)
-        self.transport = check_transport(g("transport"))
-        self.streams = StreamPublisher(self, "raw", self.ns, list(chset.channels), self.transport)
-        self._filtered_topics = stream_topics("filtered", self.ns, chset.channels, self.transport)
+        self.streams = StreamPublisher(self, "raw", self.ns, list(chset.channels), g("transport"))
+        self._filtered_topics = stream_topics("filtered", self.ns, chset.channels,
+                                              self.streams.transport)
         self.event_pub = self.create_publisher(TestEvent, topics.events_topic(self.ns), LATCHED_QOS)
         self._blocks = iter_blocks(chset, self.block_size)
         self._pending = None
@@ -135,7 +135,7 @@ class SimulatorNode(Node):
             if (offset + self.block_size) / chset.fs > elapsed:
                 return
             stamp_ns = self._stamp0_ns + int(round(offset / chset.fs * 1e9))
-            self.streams.publish(blocks, stamp_ns, self.test_id, self.transport)
+            self.streams.publish(blocks, stamp_ns, self.test_id)
             self.published_blocks += len(blocks)
             self._pending = None
 
