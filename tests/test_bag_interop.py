@@ -108,3 +108,20 @@ def test_a_frames_bag_opens_from_its_embedded_definitions(tmp_path, ros_domain):
         assert "rigtwin_interfaces/msg/SampleFrame" in {
             s.name for s in reader.get_summary().schemas.values()}
         assert sum(1 for _ in reader.iter_messages()) == reader.get_summary().statistics.message_count
+
+
+def test_a_damaged_bag_is_one_bag_error_for_every_reader(tmp_path):
+    import shutil
+
+    from msgs_py.bags import BagError
+    from rig_nodes.player_node import load_messages
+
+    bag = tmp_path / "damaged"
+    shutil.copytree(BAG, bag)
+    mcap_file = next(bag.glob("*.mcap"))
+    mcap_file.write_bytes(mcap_file.read_bytes()[:3000])
+    for read in (read_bag, load_messages):
+        with pytest.raises(BagError, match=r"^cannot read bag .*damaged: [^\n]+$"):
+            read(bag)
+        with pytest.raises(BagError, match=r"^bag not found: "):
+            read(tmp_path / "missing")

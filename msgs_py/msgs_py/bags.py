@@ -8,6 +8,8 @@ from __future__ import annotations
 import os
 import shutil
 import tempfile
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -157,45 +159,54 @@ class BagContents:
         return chset
 
 
-def read_bag(path: str | os.PathLike, namespace: str = "") -> BagContents:
-    """Read a rigtwin bag (folder with metadata.yaml, or one .mcap file) under ``namespace``."""
+@contextmanager
+def open_bag(path: str | os.PathLike) -> Iterator[AnyReader]:
+    """An AnyReader on a bag (folder, .mcap or .db3); whatever goes wrong while it is read
+    becomes one BagError line."""
     path = Path(path)
     if not path.exists():
         raise BagError(f"bag not found: {path}")
-    assemblers: dict[str, dict[str, ChannelAssembler]] = {"raw": {}, "filtered": {}}
-    out = BagContents()
-    prefix = "/" + namespace.strip("/") if namespace.strip("/") else ""
     try:
         with AnyReader([path]) as reader:
-            for sub in reader.readers:  # a bag folder's metadata.yaml custom_data, if any
-                meta = getattr(getattr(sub, "storage", sub), "metadata", None)
-                out.custom.update(getattr(meta, "custom", None) or {})
-            wanted = [c for c in reader.connections if c.topic.startswith(prefix + "/rig/")]
-            for conn, _stamp_ns, raw in reader.messages(connections=wanted):
-                out.topics[conn.topic] = out.topics.get(conn.topic, 0) + 1
-                if conn.msgtype in (interfaces.SAMPLE_BLOCK, interfaces.SAMPLE_FRAME):
-                    stage = topics.stage_of(conn.topic)
-                    if stage is None:
-                        continue
-                    # the sample messages are read with the nodes' own CDR codec
-                    blocks, _, _ = decode_blocks(raw, conn.msgtype == interfaces.SAMPLE_FRAME)
-                    for block in blocks:
-                        gap = add_block(assemblers[stage], block)
-                        if gap is not None:
-                            out.gaps.append(gap)
-                    continue
-                msg = reader.deserialize(raw, conn.msgtype)
-                if conn.msgtype == interfaces.TEST_EVENT:
-                    out.events[EVENT_NAMES[msg.event]] = float(msg.test_time)
-                    out.test_id, out.scenario = msg.test_id, msg.scenario
-                elif conn.msgtype == interfaces.CRITERIA_REPORT and (msg.final or not out.criteria_final):
-                    out.criteria = [criterion_dict(c) for c in msg.criteria]
-                    out.criteria_final = bool(msg.final)
-                    out.test_id = out.test_id or msg.test_id
+            yield reader
     except BagError:
         raise
     except Exception as err:  # rosbags raises many types for damaged files; report one line
         raise BagError(f"cannot read bag {path}: {str(err).splitlines()[0] if str(err) else type(err).__name__}") from None
+
+
+def read_bag(path: str | os.PathLike, namespace: str = "") -> BagContents:
+    """Read a rigtwin bag (folder with metadata.yaml, or one .mcap file) under ``namespace``."""
+    path = Path(path)
+    assemblers: dict[str, dict[str, ChannelAssembler]] = {"raw": {}, "filtered": {}}
+    out = BagContents()
+    prefix = "/" + namespace.strip("/") if namespace.strip("/") else ""
+    with open_bag(path) as reader:
+        for sub in reader.readers:  # a bag folder's metadata.yaml custom_data, if any
+            meta = getattr(getattr(sub, "storage", sub), "metadata", None)
+            out.custom.update(getattr(meta, "custom", None) or {})
+        wanted = [c for c in reader.connections if c.topic.startswith(prefix + "/rig/")]
+        for conn, _stamp_ns, raw in reader.messages(connections=wanted):
+            out.topics[conn.topic] = out.topics.get(conn.topic, 0) + 1
+            if conn.msgtype in (interfaces.SAMPLE_BLOCK, interfaces.SAMPLE_FRAME):
+                stage = topics.stage_of(conn.topic)
+                if stage is None:
+                    continue
+                # the sample messages are read with the nodes' own CDR codec
+                blocks, _, _ = decode_blocks(raw, conn.msgtype == interfaces.SAMPLE_FRAME)
+                for block in blocks:
+                    gap = add_block(assemblers[stage], block)
+                    if gap is not None:
+                        out.gaps.append(gap)
+                continue
+            msg = reader.deserialize(raw, conn.msgtype)
+            if conn.msgtype == interfaces.TEST_EVENT:
+                out.events[EVENT_NAMES[msg.event]] = float(msg.test_time)
+                out.test_id, out.scenario = msg.test_id, msg.scenario
+            elif conn.msgtype == interfaces.CRITERIA_REPORT and (msg.final or not out.criteria_final):
+                out.criteria = [criterion_dict(c) for c in msg.criteria]
+                out.criteria_final = bool(msg.final)
+                out.test_id = out.test_id or msg.test_id
     out.raw = _to_channelset(assemblers["raw"], path)
     out.filtered = _to_channelset(assemblers["filtered"], path)
     return out

@@ -9,10 +9,9 @@ from pathlib import Path
 from rclpy.node import Node
 from rcl_interfaces.msg import ParameterDescriptor
 from rigtwin_interfaces.msg import SampleBlock, SampleFrame, TestEvent
-from rosbags.highlevel import AnyReader
 
 from msgs_py import interfaces, topics
-from msgs_py.bags import BagError
+from msgs_py.bags import BagError, open_bag
 from msgs_py.ros_common import LATCHED_QOS, STREAM_QOS, run_node, stop_soon
 
 _REPLAYED = {interfaces.SAMPLE_BLOCK: (SampleBlock, STREAM_QOS),
@@ -22,18 +21,13 @@ _REPLAYED = {interfaces.SAMPLE_BLOCK: (SampleBlock, STREAM_QOS),
 
 def load_messages(path: Path) -> list[tuple[str, str, int, bytes]]:
     """(topic below the rig root, msgtype, log time ns, CDR) of the replayable messages."""
-    if not path.exists():
-        raise BagError(f"bag not found: {path}")
     out = []
-    try:
-        with AnyReader([path]) as reader:
-            conns = [c for c in reader.connections if c.msgtype in _REPLAYED]
-            for conn, stamp_ns, raw in reader.messages(connections=conns):
-                rel = conn.topic[conn.topic.find("/rig/"):] if "/rig/" in conn.topic else None
-                if rel is not None:
-                    out.append((rel, conn.msgtype, int(stamp_ns), bytes(raw)))
-    except Exception as err:  # rosbags raises many types for damaged files; one line
-        raise BagError(f"cannot read bag {path}: {str(err).splitlines()[0] if str(err) else type(err).__name__}") from None
+    with open_bag(path) as reader:
+        conns = [c for c in reader.connections if c.msgtype in _REPLAYED]
+        for conn, stamp_ns, raw in reader.messages(connections=conns):
+            rel = conn.topic[conn.topic.find("/rig/"):] if "/rig/" in conn.topic else None
+            if rel is not None:
+                out.append((rel, conn.msgtype, int(stamp_ns), bytes(raw)))
     if not out:
         raise BagError(f"bag {path} holds no sample blocks, frames or test events")
     return out
