@@ -168,8 +168,8 @@ def cmd_compare(args: argparse.Namespace) -> int:
 
         with atomic_directory(args.report) as tmp:
             write_comparison_report(tmp, comparison.reference, comparison.test, comparison.result,
-                                    reference.criteria or _safe_criteria(comparison.reference),
-                                    test.criteria or _safe_criteria(comparison.test),
+                                    reference.criteria or criteria_of(comparison.reference),
+                                    test.criteria or criteria_of(comparison.test),
                                     title=f"{test.label} vs {reference.label}",
                                     reference_label=reference.label, test_label=test.label)
     if args.json:
@@ -177,11 +177,6 @@ def cmd_compare(args: argparse.Namespace) -> int:
     else:
         print(format_comparison(comparison.result, reference.label, test.label))
     return 0
-
-
-def _safe_criteria(chset: ChannelSet) -> list[dict]:
-    """Criteria where the channels allow them (a CSV may hold none the criteria use)."""
-    return criteria_of(chset)
 
 
 def format_comparison(result: dict, reference_label: str, test_label: str) -> str:

@@ -1,6 +1,7 @@
 """PNG plots of the main drop-test channels (matplotlib, no display needed)."""
 from __future__ import annotations
 
+import io
 from pathlib import Path
 
 import matplotlib
@@ -23,9 +24,9 @@ PANELS = {
 }
 
 
-def plot_channels(chset: ChannelSet, out_dir: Path, title: str, reference: ChannelSet | None = None
-                  ) -> list[Path]:
-    """One PNG per panel of PANELS that has channels; the reference (dashed) when given."""
+def plot_channels(chset: ChannelSet, out_dir: Path, title: str) -> list[Path]:
+    """One PNG per panel of PANELS that has channels (overlays with a reference are the
+    comparison report's)."""
     written = []
     t_ms = chset.time * 1e3
     for panel, (names, ylabel, scale) in PANELS.items():
@@ -34,10 +35,7 @@ def plot_channels(chset: ChannelSet, out_dir: Path, title: str, reference: Chann
             continue
         fig, ax = plt.subplots(figsize=(9, 4.8), dpi=100)
         for name in present:
-            line, = ax.plot(t_ms, chset.channels[name] * scale, lw=1.0, label=name)
-            if reference is not None and name in reference.channels:
-                ax.plot(reference.time * 1e3, reference.channels[name] * scale, lw=0.8, ls="--",
-                        color=line.get_color(), label=f"{name} (reference)")
+            ax.plot(t_ms, chset.channels[name] * scale, lw=1.0, label=name)
         ax.set_xlabel("time since impact [ms]")
         ax.set_ylabel(ylabel)
         ax.set_title(f"{title}: {panel}")
@@ -45,8 +43,6 @@ def plot_channels(chset: ChannelSet, out_dir: Path, title: str, reference: Chann
         ax.legend(fontsize=7, ncol=2)
         fig.tight_layout()
         path = out_dir / f"{panel}.png"
-        import io
-
         buf = io.BytesIO()
         fig.savefig(buf, format="png")
         plt.close(fig)
