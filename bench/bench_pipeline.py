@@ -14,8 +14,7 @@ from rosbags.highlevel import AnyReader
 
 from msgs_py import topics
 from msgs_py.bags import read_bag
-from rig_nodes.demo import RECORDER_REPORT_SUBSCRIPTIONS
-from rig_nodes.graph import Graph
+from rig_nodes.graph import Graph, twin_parameters
 
 
 def run_once(tmp: Path, duration_s: float, block_period_s: float = 0.010,
@@ -24,17 +23,13 @@ def run_once(tmp: Path, duration_s: float, block_period_s: float = 0.010,
     bag = tmp / "bag"
     t0 = time.monotonic()
     try:
-        graph.start("recorder", "rig_nodes", "recorder", {"output": str(bag),
-                                                           "stop_after_final": True,
-                                                           "expect_stages": ["raw", "filtered"]})
-        graph.start("evaluator", "rig_nodes", "evaluator", {
-            "exit_when_done": True, "report_subscribers": RECORDER_REPORT_SUBSCRIPTIONS})
-        graph.start("cfc_filter", "rig_nodes", "cfc_filter", {"transport": transport})
+        twin = twin_parameters(bag, transport=transport)
+        graph.start("recorder", "rig_nodes", "recorder", twin["recorder"])
+        graph.start("evaluator", "rig_nodes", "evaluator", twin["evaluator"])
+        graph.start("cfc_filter", "rig_nodes", "cfc_filter", twin["cfc_filter"])
         graph.start("simulator", "sim_nodes", "simulator", {
-            "paced": False, "wait_for_subscribers": 2, "wait_for_filtered_subscribers": 2,
-            "wait_for_event_subscribers": 4,
-            "start_delay": 2.0, "overrides": [f"record.duration_s={duration_s}"],
-            "block_period": block_period_s, "transport": transport})
+            **twin["simulator"], "paced": False, "start_delay": 2.0,
+            "overrides": [f"record.duration_s={duration_s}"], "block_period": block_period_s})
         graph.wait(["simulator", "evaluator", "recorder"], t0 + 180)
     finally:
         graph.stop()

@@ -11,15 +11,12 @@ from msgs_py.catalogue import DROP_RIG_CHANNELS
 
 from .commands import format_comparison, format_criteria
 from .drop_figures import drop_figures
-from .graph import Graph
+from .graph import RECORDER_REPORT_SUBSCRIPTIONS, Graph, twin_parameters
 from .io.atomic import atomic_directory
 from .plots import plot_channels
 from .reports import write_json
 
 SCENARIO = "drop-3m05"
-# the recorder takes each report topic twice (raw, for the bag; typed, to know the test ended):
-# a node that ends by itself first waits until its last report has reached both
-RECORDER_REPORT_SUBSCRIPTIONS = 2
 # Published figures of the drop test (REFERENCE.md §1 B) and the band the twin is held to.
 TARGETS = {
     "lumbar_peak_n": ("lumbar load peak [N]", 1.0, "slightly above 6670 N", (6670.0, 6900.0)),
@@ -51,9 +48,8 @@ def run_demo(out: Path, paced: bool = True, timeout: float = 120.0,
         t_start = time.monotonic()
         try:
             compare = reference is not None
-            graph.start("recorder", "rig_nodes", "recorder",
-                        {"output": str(bag_path), "stop_after_final": True,
-                         "wait_for_comparison": compare, "expect_stages": ["raw", "filtered"]})
+            twin = twin_parameters(bag_path, transport=transport, comparator=compare)
+            graph.start("recorder", "rig_nodes", "recorder", twin["recorder"])
             if compare:
                 graph.start("comparator", "rig_nodes", "comparator",
                             {"report_dir": str(tmp / "comparison"), "exit_when_done": True,
@@ -63,18 +59,11 @@ def run_demo(out: Path, paced: bool = True, timeout: float = 120.0,
                              "rate": 1.0 if paced else 0.0, "wait_for_subscribers": 1,
                              "stages": ["filtered"]})
             graph.start("evaluator", "rig_nodes", "evaluator",
-                        {"report_path": str(tmp / "criteria-live.json"), "exit_when_done": True,
-                         "report_subscribers": RECORDER_REPORT_SUBSCRIPTIONS})
-            graph.start("cfc_filter", "rig_nodes", "cfc_filter",
-                        {"cfc": 180, "transport": transport})
+                        {**twin["evaluator"], "report_path": str(tmp / "criteria-live.json")})
+            graph.start("cfc_filter", "rig_nodes", "cfc_filter", {**twin["cfc_filter"], "cfc": 180})
             graph.start("simulator", "sim_nodes", "simulator",
-                        {"scenario": SCENARIO, "paced": paced, "test_id": f"{SCENARIO}-demo",
-                         "transport": transport,
-                         "wait_for_subscribers": 2, "wait_for_filtered_subscribers": 2,
-                         # filter, evaluator, the recorder's two and the comparator: the END
-                         # event must reach them all
-                         "wait_for_event_subscribers": 4 + int(compare),
-                         "start_delay": 0.5})
+                        {**twin["simulator"], "scenario": SCENARIO, "paced": paced,
+                         "test_id": f"{SCENARIO}-demo", "start_delay": 0.5})
             graph.wait(["simulator", "evaluator", "recorder"]
                        + (["player", "comparator"] if compare else []), t_start + timeout)
         finally:

@@ -1,5 +1,6 @@
-"""Starting the rig graph as separate processes, the way `ros2 run` finds the executables:
-the ament index names the package's prefix, and the executable is <prefix>/lib/<pkg>/<exe>."""
+"""The twin graph's node parameters, and starting nodes as separate processes the way `ros2 run`
+finds the executables: the ament index names the package's prefix, and the executable is
+<prefix>/lib/<pkg>/<exe>."""
 from __future__ import annotations
 
 import os
@@ -11,6 +12,30 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import yaml
+
+
+# the recorder takes each report topic twice (raw, for the bag; typed, to know the test ended):
+# a node that ends by itself first waits until its last report has reached both
+RECORDER_REPORT_SUBSCRIPTIONS = 2
+
+
+def twin_parameters(bag: Path, *, transport: str = "blocks", comparator: bool = False
+                    ) -> dict[str, dict]:
+    """Parameters of the twin's nodes by name (recorder, evaluator, cfc_filter, simulator),
+    for processes and in-process alike: the simulator starts once the filter and the recorder
+    take its raw stream, the evaluator and the recorder the filtered one, and the END event
+    reaches the filter, the evaluator, the recorder's two subscriptions (and the comparator);
+    the recorder closes the bag once both stages have reached END."""
+    return {
+        "recorder": {"output": str(bag), "stop_after_final": True,
+                     "expect_stages": ["raw", "filtered"], "wait_for_comparison": comparator},
+        "evaluator": {"exit_when_done": True,
+                      "report_subscribers": RECORDER_REPORT_SUBSCRIPTIONS},
+        "cfc_filter": {"transport": transport},
+        "simulator": {"transport": transport, "wait_for_subscribers": 2,
+                      "wait_for_filtered_subscribers": 2,
+                      "wait_for_event_subscribers": 4 + int(comparator)},
+    }
 
 
 def executable(package: str, name: str) -> Path:

@@ -12,6 +12,8 @@ from rclpy.parameter import Parameter
 
 from msgs_py.ros_common import make_executor
 
+from .graph import twin_parameters
+
 
 def params(**kw) -> list[Parameter]:
     return [Parameter(k, value=v) for k, v in kw.items()]
@@ -43,18 +45,19 @@ def record_twin(bag: Path, overrides: list[str], *, seed: int = 0, noise: bool =
     from .filter_node import CfcFilterNode
     from .recorder_node import RecorderNode
 
+    twin = twin_parameters(bag, transport=transport)
     context = rclpy.Context()
     rclpy.init(context=context, domain_id=domain_id)
     try:
-        recorder = RecorderNode(context=context, parameter_overrides=params(
-            output=str(bag), stop_after_final=True, expect_stages=["raw", "filtered"]))
-        evaluator = EvaluatorNode(context=context)
-        cfc = CfcFilterNode(context=context, parameter_overrides=params(transport=transport))
+        recorder = RecorderNode(context=context, parameter_overrides=params(**twin["recorder"]))
+        # in one process the spin loop ends on the recorder: no node stops by itself (its
+        # wait for acknowledgements would hold up the one executor)
+        evaluator = EvaluatorNode(context=context, parameter_overrides=params(
+            **{**twin["evaluator"], "exit_when_done": False}))
+        cfc = CfcFilterNode(context=context, parameter_overrides=params(**twin["cfc_filter"]))
         sim = SimulatorNode(context=context, parameter_overrides=params(
-            paced=False, test_id=test_id, overrides=overrides or [""], seed=seed, noise=noise,
-            transport=transport,
-            wait_for_subscribers=2, wait_for_filtered_subscribers=2, wait_for_event_subscribers=4,
-            exit_when_done=False))
+            **twin["simulator"], paced=False, test_id=test_id, overrides=overrides or [""],
+            seed=seed, noise=noise, exit_when_done=False))
         nodes = [recorder, evaluator, cfc, sim]
         finished = spin_until(context, nodes, lambda: recorder.done, timeout_s)
         recorder.close()
