@@ -18,8 +18,8 @@ import numpy as np
 from scipy import signal
 
 from msgs_py.catalogue import DROP_RIG_CHANNELS, G0
-from rig_nodes.cfc import StreamingCfcFilter, cfc_coefficients, cfc_filter
-from rig_nodes.criteria import evaluate
+from rig_nodes.core.cfc import StreamingCfcFilter, cfc_coefficients, cfc_filter
+from rig_nodes.core.criteria import evaluate
 
 FS = 12500.0
 N_CHANNELS = 15

@@ -18,7 +18,7 @@ import time
 import numpy as np
 
 from bench.iso18571_peer import peer_rating, peer_scores
-from rig_nodes.compare import compare_channel, iso18571
+from rig_nodes.core.compare import compare_channel, iso18571
 
 FS_ISO = 10_000.0
 FS_DAQ = 12_500.0

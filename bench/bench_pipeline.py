@@ -14,7 +14,7 @@ from rosbags.highlevel import AnyReader
 
 from msgs_py import topics
 from msgs_py.bags import read_bag
-from rig_nodes.graph import Graph, twin_parameters
+from rig_nodes.nodes.graph import Graph, twin_parameters
 
 
 def run_once(tmp: Path, duration_s: float, block_period_s: float = 0.010,

@@ -16,12 +16,12 @@ setup(
     license="Apache-2.0",
     entry_points={
         "console_scripts": [
-            "cfc_filter = rig_nodes.filter_node:main",
-            "evaluator = rig_nodes.evaluator_node:main",
-            "recorder = rig_nodes.recorder_node:main",
-            "player = rig_nodes.player_node:main",
-            "comparator = rig_nodes.comparator_node:main",
-            "rigtwin = rig_nodes.cli:main",
+            "cfc_filter = rig_nodes.nodes.filter:main",
+            "evaluator = rig_nodes.nodes.evaluator:main",
+            "recorder = rig_nodes.nodes.recorder:main",
+            "player = rig_nodes.nodes.player:main",
+            "comparator = rig_nodes.nodes.comparator:main",
+            "rigtwin = rig_nodes.cli.main:main",
         ],
     },
 )

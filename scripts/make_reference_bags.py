@@ -9,11 +9,11 @@ import shutil
 from pathlib import Path
 
 from msgs_py.bags import write_channelset_bag
-from rig_nodes.inprocess import record_twin
-from rig_nodes.io.nbdl import load_nbdl
+from rig_nodes.nodes.inprocess import record_twin
+from rig_nodes.core.io.nbdl import load_nbdl
 
 ROOT = Path(__file__).resolve().parents[1]
-NBDL = ROOT.parent / "shared" / "data" / "nbdl_15g_frontal_sled"
+NBDL = ROOT / "tests" / "data" / "nbdl_15g_frontal_sled"  # real data kept in the repository
 
 # The drop test as it was run: the seat EA at its measured level (11 kN sizing x 1.12, the
 # calibrated default of drop-3m05), seen through a DAQ with noise, offsets and 16-bit steps.

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import os
 import random
+from pathlib import Path
 
 import pytest
 
@@ -28,3 +29,12 @@ def rclpy_context(ros_domain):
     yield context
     if context.ok():
         rclpy.shutdown(context=context)
+
+
+REAL_DATA = Path(__file__).resolve().parent / "data"
+
+
+@pytest.fixture(scope="session")
+def real_data() -> Path:
+    """The real measured data kept in the repository (tests/data, see its README)."""
+    return REAL_DATA

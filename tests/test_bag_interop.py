@@ -18,10 +18,10 @@ from msgs_py import topics
 from msgs_py.blocks import Block
 from msgs_py.bags import read_bag
 from msgs_py.cdr import encode_sample_block, encode_sample_frame
-from msgs_py.ros_common import DIAGNOSTICS_QOS, STREAM_QOS
-from rig_nodes.evaluator_node import EvaluatorNode
-from rig_nodes.inprocess import record_twin, spin_until
-from rig_nodes.recorder_node import RecorderNode
+from msgs_py.ros.runtime import DIAGNOSTICS_QOS, STREAM_QOS
+from rig_nodes.nodes.evaluator import EvaluatorNode
+from rig_nodes.nodes.inprocess import record_twin, spin_until
+from rig_nodes.nodes.recorder import RecorderNode
 
 BAG = Path(__file__).resolve().parents[1] / "bags" / "drop-3m05-as-tested"
 
@@ -114,7 +114,7 @@ def test_a_damaged_bag_is_one_bag_error_for_every_reader(tmp_path):
     import shutil
 
     from msgs_py.bags import BagError
-    from rig_nodes.player_node import load_messages
+    from rig_nodes.nodes.player import load_messages
 
     bag = tmp_path / "damaged"
     shutil.copytree(BAG, bag)

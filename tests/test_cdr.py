@@ -11,7 +11,7 @@ from rigtwin_interfaces.msg import SampleBlock, SampleFrame
 from msgs_py.blocks import Block
 from msgs_py.cdr import (CdrError, decode_sample_block, decode_sample_frame, encode_sample_block,
                          encode_sample_frame)
-from msgs_py.ros_codecs import block_to_msg, stamp_msg
+from msgs_py.ros.messages import block_to_msg, stamp_msg
 
 STAMP = 1_797_136_322_172_802_824
 

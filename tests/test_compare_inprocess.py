@@ -7,11 +7,11 @@ from pathlib import Path
 import pytest
 
 from msgs_py.bags import read_bag
-from rig_nodes.comparator_node import ComparatorNode
-from rig_nodes.comparison import compare_sets
-from rig_nodes.filter_node import CfcFilterNode
-from rig_nodes.inprocess import params, spin_until
-from rig_nodes.player_node import PlayerNode
+from rig_nodes.nodes.comparator import ComparatorNode
+from rig_nodes.core.compare.sets import compare_sets
+from rig_nodes.nodes.filter import CfcFilterNode
+from rig_nodes.nodes.inprocess import params, spin_until
+from rig_nodes.nodes.player import PlayerNode
 from sim_nodes.simulator_node import SimulatorNode
 
 REFERENCE = Path(__file__).resolve().parents[1] / "bags" / "drop-3m05-as-tested"
@@ -44,7 +44,7 @@ def test_player_comparator_and_twin_in_one_process(rclpy_context, tmp_path):
     # the offline comparison of the same two streams gives the same numbers
     ref = read_bag(REFERENCE).filtered
     test = sim.result.channels
-    from rig_nodes.commands import filter_channelset
+    from rig_nodes.core.cfc import filter_channelset
 
     offline = compare_sets(ref, filter_channelset(test), aligned_by_events=True).result
     for e in offline["channels"]:
@@ -107,7 +107,7 @@ def test_player_replays_at_the_recorded_rate_with_offset_and_sqlite3(rclpy_conte
                  for c in reader.connections}
         for c, stamp, raw in reader.messages():
             writer.write(conns[c.id], stamp, raw)
-    from rig_nodes.player_node import load_messages
+    from rig_nodes.nodes.player import load_messages
 
     mcap_msgs, db3_msgs = load_messages(src), load_messages(db3)
     assert [m[3] for m in mcap_msgs] == [m[3] for m in db3_msgs]

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from scipy.signal import butter, sosfiltfilt
 
-from rig_nodes.compare import (
+from rig_nodes.core.compare import (
     ComparisonError,
     align_by_threshold,
     banded_dtw_path,

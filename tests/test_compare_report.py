@@ -19,10 +19,10 @@ from PIL import Image
 
 from msgs_py.catalogue import CATALOGUE, G0
 from msgs_py.channelset import ChannelSet
-from rig_nodes.compare import compare_channel
-from rig_nodes.compare_report import ReportError, display_scale, json_clean, write_comparison_report
-from rig_nodes.criteria import evaluate
-from rig_nodes.reports import criteria_dicts
+from rig_nodes.core.compare import compare_channel
+from rig_nodes.report.comparison_html import ReportError, display_scale, json_clean, write_comparison_report
+from rig_nodes.core.criteria import evaluate
+from rig_nodes.report.json_report import criteria_dicts
 
 FS = 12_500.0
 T0 = -0.02

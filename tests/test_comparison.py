@@ -10,15 +10,18 @@ import pytest
 
 from msgs_py.bags import read_bag
 from msgs_py.channelset import ChannelSet
-from rig_nodes.cli import main
-from rig_nodes.comparison import compare_sets
-from rig_nodes.convert import load_recording
-from rig_nodes.io.csv_io import write_channel_csv
-from rig_nodes.io.isomme import read_isomme
+from rig_nodes.cli.main import main
+from rig_nodes.core.compare.sets import compare_sets
+from rig_nodes.core.io.recordings import load_recording
+from rig_nodes.core.io.csv_io import write_channel_csv
+from rig_nodes.core.io.isomme import read_isomme
 
 ROOT = Path(__file__).resolve().parents[1]
 BAGS = ROOT / "bags"
-ISOMME = ROOT.parent / "shared" / "data" / "isomme_ak3t02si"
+@pytest.fixture(scope="session")
+def isomme_folder(real_data) -> Path:
+    return real_data / "isomme_ak3t02si"
+
 NBDL_PIDS = ["1635", "1636", "1637", "1638", "1639", "1641", "1644"]
 
 
@@ -106,11 +109,11 @@ def test_compare_bag_and_csv_give_the_same_numbers(design_run, tmp_path, capsys)
     assert csv_r == pytest.approx(bag_r, abs=0.01)
 
 
-def test_isomme_import_export_round_trip_is_lossless(tmp_path, capsys):
+def test_isomme_import_export_round_trip_is_lossless(isomme_folder, tmp_path, capsys):
     bag, back = tmp_path / "iso-bag", tmp_path / "iso-back"
-    assert run(capsys, "import", "isomme", ISOMME, "--out", bag)[0] == 0
+    assert run(capsys, "import", "isomme", isomme_folder, "--out", bag)[0] == 0
     assert run(capsys, "export", "isomme", bag, "--out", back)[0] == 0
-    original, again = read_isomme(ISOMME), read_isomme(back)
+    original, again = read_isomme(isomme_folder), read_isomme(back)
     a, b = original.channels[0], again.channels[0]
     assert a.code == b.code == "24NECKUP00P2MOZP"
     np.testing.assert_array_equal(a.values, b.values)

@@ -6,7 +6,7 @@ import pytest
 from scipy import integrate, optimize
 
 from msgs_py.catalogue import G0
-from rig_nodes.criteria import (DRI_OMEGA, DRI_ZETA, CriteriaInputError, Criterion, DropLimits,
+from rig_nodes.core.criteria import (DRI_OMEGA, DRI_ZETA, CriteriaInputError, Criterion, DropLimits,
                                 clip_3ms, clip_samples, count_peaks, dri, dri_response, evaluate,
                                 find_major_peaks, hic, peak)
 

@@ -4,9 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from rig_nodes.commands import filter_channelset
-from rig_nodes.demo import TARGETS
-from rig_nodes.drop_figures import drop_figures
+from rig_nodes.core.cfc import filter_channelset
+from rig_nodes.core.drop_figures import PUBLISHED_DROP_TEST, drop_figures
 from sim_nodes.solver import load_scenario, simulate
 
 
@@ -15,10 +14,9 @@ def figures() -> dict:
     return drop_figures(filter_channelset(simulate(load_scenario("drop-3m05")).channels)).to_dict()
 
 
-@pytest.mark.parametrize("key", sorted(TARGETS))
-def test_calibrated_twin_is_in_the_published_band(figures, key):
-    lo, hi = TARGETS[key][3]
-    assert lo <= figures[key] <= hi
+@pytest.mark.parametrize("target", PUBLISHED_DROP_TEST, ids=lambda t: t.key)
+def test_calibrated_twin_is_in_the_published_band(figures, target):
+    assert target.met_by(figures[target.key]), (target.key, figures[target.key])
 
 
 def test_subfloor_crushes_before_the_seat_strokes(figures):

@@ -11,13 +11,13 @@ from rclpy.parameter import Parameter
 from msgs_py import topics
 from msgs_py.bags import read_bag
 from msgs_py.catalogue import DROP_RIG_CHANNELS
-from msgs_py.ros_common import make_executor
-from rig_nodes.cfc import cfc_filter
-from rig_nodes.evaluator_node import EvaluatorNode
-from rig_nodes.filter_node import CfcFilterNode
-from rig_nodes.inprocess import record_twin, spin_until
-from rig_nodes.player_node import PlayerNode
-from rig_nodes.recorder_node import RecorderNode
+from msgs_py.ros.runtime import make_executor
+from rig_nodes.core.cfc import cfc_filter
+from rig_nodes.nodes.evaluator import EvaluatorNode
+from rig_nodes.nodes.filter import CfcFilterNode
+from rig_nodes.nodes.inprocess import record_twin, spin_until
+from rig_nodes.nodes.player import PlayerNode
+from rig_nodes.nodes.recorder import RecorderNode
 from sim_nodes.simulator_node import SimulatorNode
 from sim_nodes.solver import load_scenario, simulate
 
@@ -131,8 +131,8 @@ def test_recorder_waits_for_an_expected_stage_whose_publisher_comes_late(rclpy_c
 
     from msgs_py.blocks import Block
     from msgs_py.cdr import encode_sample_frame
-    from msgs_py.ros_codecs import event_to_msg
-    from msgs_py.ros_common import LATCHED_QOS, STREAM_QOS
+    from msgs_py.ros.messages import event_to_msg
+    from msgs_py.ros.runtime import LATCHED_QOS, STREAM_QOS
 
     ctx = rclpy_context
     recorder = RecorderNode(context=ctx, parameter_overrides=_params(

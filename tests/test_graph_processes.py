@@ -14,7 +14,7 @@ import pytest
 
 from msgs_py.bags import read_bag
 from msgs_py.catalogue import DROP_RIG_CHANNELS
-from rig_nodes.graph import Graph, executable
+from rig_nodes.nodes.graph import Graph, executable
 
 EXECUTABLES = {"sim_nodes": ["simulator"],
                "rig_nodes": ["cfc_filter", "evaluator", "recorder", "player", "comparator",

@@ -8,7 +8,7 @@ import pytest
 
 from msgs_py.catalogue import CATALOGUE
 from msgs_py.channelset import ChannelSet
-from rig_nodes.io import (CsvFormatError, OutputError, OutputExistsError, atomic_directory,
+from rig_nodes.core.io import (CsvFormatError, OutputError, OutputExistsError, atomic_directory,
                           atomic_write_bytes, atomic_write_text, ensure_new_output,
                           read_channel_csv, snap_sample_rate, write_channel_csv)
 

@@ -10,24 +10,27 @@ import pytest
 
 from msgs_py.catalogue import CATALOGUE, G0
 from msgs_py.channelset import ChannelSet
-from rig_nodes.io import (IsoMmeError, OutputExistsError, channel_origins_to_write_args,
+from rig_nodes.core.io import (IsoMmeError, OutputExistsError, channel_origins_to_write_args,
                           read_isomme, read_isomme_channel, to_channelset, to_channelsets,
                           write_isomme)
 
-FIXTURE = Path(__file__).resolve().parents[2] / "shared" / "data" / "isomme_ak3t02si"
+@pytest.fixture(scope="session")
+def isomme_folder(real_data) -> Path:
+    return real_data / "isomme_ak3t02si"
+
 CODE = "24NECKUP00P2MOZP"
 
 
 @pytest.fixture(scope="module")
-def channel():
-    return read_isomme_channel(FIXTURE / "test.001")
+def channel(isomme_folder):
+    return read_isomme_channel(isomme_folder / "test.001")
 
 
-def _copy_fixture(tmp_path) -> Path:
+def _copy_fixture(isomme_folder, tmp_path) -> Path:
     folder = tmp_path / "Channel"
     folder.mkdir()
     for name in ("test.001", "test.CHN"):
-        shutil.copy(FIXTURE / name, folder / name)
+        shutil.copy(isomme_folder / name, folder / name)
     return folder
 
 
@@ -72,8 +75,8 @@ def test_fixture_extremes_match_readme(channel):
     assert channel.values[0] == -6.774550e-4 and channel.values[-1] == 2.216970e-1
 
 
-def test_read_test_from_channel_folder_and_chn(channel):
-    for entry in (FIXTURE, FIXTURE / "test.CHN"):
+def test_read_test_from_channel_folder_and_chn(isomme_folder, channel):
+    for entry in (isomme_folder, isomme_folder / "test.CHN"):
         test = read_isomme(entry)
         assert test.name == "test"
         assert test.header == {}
@@ -88,8 +91,8 @@ def test_read_test_from_channel_folder_and_chn(channel):
         assert any("78 of 79 listed channel files are missing" in w for w in test.warnings)
 
 
-def test_fixture_round_trip_is_lossless(tmp_path):
-    test = read_isomme(FIXTURE)
+def test_fixture_round_trip_is_lossless(isomme_folder, tmp_path):
+    test = read_isomme(isomme_folder)
     chset, origins = to_channelset(test)
     assert list(chset.channels) == [CODE]  # not a catalogue channel: named by its code
     assert chset.units == {CODE: "Nm"} and origins[CODE].scale == 1.0
@@ -121,8 +124,8 @@ def test_fixture_round_trip_is_lossless(tmp_path):
         assert (out2 / rel).read_bytes() == (out / rel).read_bytes(), rel
 
 
-def test_changed_data_updates_the_fields_that_describe_it(tmp_path):
-    test = read_isomme(FIXTURE)
+def test_changed_data_updates_the_fields_that_describe_it(isomme_folder, tmp_path):
+    test = read_isomme(isomme_folder)
     chset, origins = to_channelset(test)
     codes, headers = channel_origins_to_write_args(origins, chset.channels)
     doubled = ChannelSet(chset.fs, chset.t0, {CODE: 2.0 * chset.channels[CODE][::2]},
@@ -252,8 +255,8 @@ def test_channels_on_different_time_bases_are_grouped(tmp_path):
     (41, "nan", r"line 41: non-finite sample 'nan'"),
     (6033, None, r"says 6000 but the file has 5999"),
 ])
-def test_garbled_channel_files_are_rejected(tmp_path, lineno, new, message):
-    folder = _copy_fixture(tmp_path)
+def test_garbled_channel_files_are_rejected(isomme_folder, tmp_path, lineno, new, message):
+    folder = _copy_fixture(isomme_folder, tmp_path)
     _edit_line(folder / "test.001", lineno, new)
     with pytest.raises(IsoMmeError, match=message) as info:
         read_isomme_channel(folder / "test.001")
@@ -262,14 +265,14 @@ def test_garbled_channel_files_are_rejected(tmp_path, lineno, new, message):
         read_isomme(folder)
 
 
-def test_missing_and_garbled_test_files(tmp_path):
+def test_missing_and_garbled_test_files(isomme_folder, tmp_path):
     with pytest.raises(IsoMmeError, match="no such file"):
         read_isomme_channel(tmp_path / "test.001")
     with pytest.raises(IsoMmeError, match="no such file or folder"):
         read_isomme(tmp_path / "nothing")
     with pytest.raises(IsoMmeError, match="no .mme or .chn file"):
         read_isomme(tmp_path)
-    folder = _copy_fixture(tmp_path)
+    folder = _copy_fixture(isomme_folder, tmp_path)
     _edit_line(folder / "test.CHN", 3, "Name of channel 001 M0MBARLEMIUPACXP")
     with pytest.raises(IsoMmeError, match=r"test.CHN: line 3: garbled header line"):
         read_isomme(folder)
@@ -285,8 +288,8 @@ def test_missing_and_garbled_test_files(tmp_path):
         read_isomme(folder)
 
 
-def test_test_folder_picks_up_mme_next_to_channel_folder(tmp_path):
-    folder = _copy_fixture(tmp_path)
+def test_test_folder_picks_up_mme_next_to_channel_folder(isomme_folder, tmp_path):
+    folder = _copy_fixture(isomme_folder, tmp_path)
     (tmp_path / "test.mme").write_text("Data format edition number  :1.6\nTitle :AK3T02SI\n")
     for entry in (tmp_path, tmp_path / "test.mme", folder, folder / "test.CHN"):
         test = read_isomme(entry)

@@ -1,4 +1,4 @@
-"""NBDL 15 g frontal sled CSVs (real data in shared/data)."""
+"""NBDL 15 g frontal sled CSVs (real data in tests/data)."""
 from __future__ import annotations
 
 import shutil
@@ -8,17 +8,20 @@ import numpy as np
 import pytest
 
 from msgs_py.catalogue import G0
-from rig_nodes.io import NbdlFormatError, load_nbdl, read_nbdl_csv
+from rig_nodes.core.io import NbdlFormatError, load_nbdl, read_nbdl_csv
 
-FOLDER = Path(__file__).resolve().parents[2] / "shared" / "data" / "nbdl_15g_frontal_sled"
+@pytest.fixture(scope="session")
+def nbdl_folder(real_data) -> Path:
+    return real_data / "nbdl_15g_frontal_sled"
+
 SUBJECTS = ["1635", "1636", "1637", "1638", "1639", "1641", "1644"]
 CHANNELS = ["head_ax", "head_az", "head_ry_accel", "head_x_disp", "head_z_disp", "head_ry",
             "t1_ax", "t1_az"]
 
 
 @pytest.fixture(scope="module")
-def subjects():
-    return load_nbdl(FOLDER)
+def subjects(nbdl_folder):
+    return load_nbdl(nbdl_folder)
 
 
 def test_subjects_time_base_and_channels(subjects):
@@ -56,18 +59,18 @@ def test_head_x_acceleration_minimum_in_readme_range(subjects):
     assert 90 < np.rad2deg(max(s.channels["head_ry"].max() for s in subjects.values())) < 95
 
 
-def test_single_file_keeps_file_units():
-    raw = read_nbdl_csv(FOLDER / "NBDL_15gFrontal_HeadYRotDisp.csv")  # no BOM, ", " separated
+def test_single_file_keeps_file_units(nbdl_folder):
+    raw = read_nbdl_csv(nbdl_folder / "NBDL_15gFrontal_HeadYRotDisp.csv")  # no BOM, ", " separated
     assert list(raw) == SUBJECTS
     assert raw["1635"].units == {"HeadYRotDisp": "deg"}
     assert raw["1635"].channels["HeadYRotDisp"][598] == 19.66522933
-    bom = read_nbdl_csv(FOLDER / "NBDL_15gFrontal_HeadXAccel.csv")
+    bom = read_nbdl_csv(nbdl_folder / "NBDL_15gFrontal_HeadXAccel.csv")
     assert bom["1635"].channels["HeadXAccel"][1] == -0.055638
 
 
-def _copy(tmp_path, name="NBDL_15gFrontal_HeadXAccel.csv") -> Path:
+def _copy(nbdl_folder, tmp_path, name="NBDL_15gFrontal_HeadXAccel.csv") -> Path:
     target = tmp_path / name
-    shutil.copy(FOLDER / name, target)
+    shutil.copy(nbdl_folder / name, target)
     return target
 
 
@@ -77,8 +80,8 @@ def _replace_line(path: Path, lineno: int, text: str) -> None:
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")
 
 
-def test_non_uniform_and_mismatched_times_are_rejected(tmp_path):
-    path = _copy(tmp_path)
+def test_non_uniform_and_mismatched_times_are_rejected(nbdl_folder, tmp_path):
+    path = _copy(nbdl_folder, tmp_path)
     _replace_line(path, 300, ",".join(["148.9", "1.0"] * 7))
     with pytest.raises(NbdlFormatError, match=r"line 300: non-uniform sampling"):
         read_nbdl_csv(path)
@@ -87,8 +90,8 @@ def test_non_uniform_and_mismatched_times_are_rejected(tmp_path):
         read_nbdl_csv(path)
 
 
-def test_bad_header_and_name(tmp_path):
-    path = _copy(tmp_path)
+def test_bad_header_and_name(nbdl_folder, tmp_path):
+    path = _copy(nbdl_folder, tmp_path)
     _replace_line(path, 1, "PID 1635,,Subject 2,,PID 1637,,PID 1638,,PID 1639,,PID 1641,,PID 1644,")
     with pytest.raises(NbdlFormatError, match=r"line 1, field 3: expected 'PID nnnn'"):
         read_nbdl_csv(path)
@@ -100,11 +103,11 @@ def test_bad_header_and_name(tmp_path):
         load_nbdl(tmp_path / "missing")
 
 
-def test_partial_folder_and_time_base_conflict(tmp_path):
-    _copy(tmp_path, "NBDL_15gFrontal_HeadZAccel.csv")
+def test_partial_folder_and_time_base_conflict(nbdl_folder, tmp_path):
+    _copy(nbdl_folder, tmp_path, "NBDL_15gFrontal_HeadZAccel.csv")
     partial = load_nbdl(tmp_path)
     assert list(partial["1641"].channels) == ["head_az"]
-    odd = _copy(tmp_path, "NBDL_15gFrontal_T1XAccel_fromMAT.csv")
+    odd = _copy(nbdl_folder, tmp_path, "NBDL_15gFrontal_T1XAccel_fromMAT.csv")
     lines = odd.read_text().splitlines()
     odd.write_text("\n".join(lines[:-1]) + "\n")  # one sample short
     with pytest.raises(NbdlFormatError, match=r"T1XAccel_fromMAT.csv: subject 1635 has time base"):

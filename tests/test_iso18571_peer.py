@@ -14,12 +14,11 @@ import pytest
 from scipy.signal import butter, sosfiltfilt
 
 from bench.iso18571_peer import peer_rating, peer_scores
-from rig_nodes.compare import iso18571, resample_to
+from rig_nodes.core.compare import iso18571, resample_to
 
 
 FS = 10_000.0
 TOLERANCE = 0.005
-DATA = Path("/work/shared/data")
 
 
 def _lumbar_like(n: int, delay: float = 0.0, scale: float = 1.0) -> np.ndarray:
@@ -29,7 +28,7 @@ def _lumbar_like(n: int, delay: float = 0.0, scale: float = 1.0) -> np.ndarray:
     )
 
 
-def _pair_lumbar() -> tuple[np.ndarray, np.ndarray]:
+def _pair_lumbar(data: Path) -> tuple[np.ndarray, np.ndarray]:
     n = 8000
     rng = np.random.default_rng(2024)
     ref = _lumbar_like(n) + 40.0 * rng.standard_normal(n)
@@ -37,7 +36,7 @@ def _pair_lumbar() -> tuple[np.ndarray, np.ndarray]:
     return ref, tst
 
 
-def _pair_half_sine_triangle() -> tuple[np.ndarray, np.ndarray]:
+def _pair_half_sine_triangle(data: Path) -> tuple[np.ndarray, np.ndarray]:
     n = 6000
     t = np.arange(n) / FS
     start, duration, peak = 0.05, 0.1, 10.0 * 9.80665
@@ -54,17 +53,17 @@ def _read_isomme_channel(path: Path) -> np.ndarray:
     return np.array([float(v) for v in lines[-count:]])
 
 
-def _pair_isomme() -> tuple[np.ndarray, np.ndarray]:
+def _pair_isomme(data: Path) -> tuple[np.ndarray, np.ndarray]:
     """Real 10 kHz channel (6000 samples) against a filtered, scaled, delayed copy of itself."""
-    ref = _read_isomme_channel(DATA / "isomme_ak3t02si" / "test.001")
+    ref = _read_isomme_channel(data / "isomme_ak3t02si" / "test.001")
     smooth = sosfiltfilt(butter(2, 150.0, fs=FS, output="sos"), ref)
     tst = 0.9 * np.concatenate((np.full(15, smooth[0]), smooth[:-15]))
     return ref, tst
 
 
-def _pair_nbdl() -> tuple[np.ndarray, np.ndarray]:
+def _pair_nbdl(data: Path) -> tuple[np.ndarray, np.ndarray]:
     """Real head X acceleration of volunteers 1635 and 1636 (2 kHz), upsampled to 10 kHz."""
-    with open(DATA / "nbdl_15g_frontal_sled" / "NBDL_15gFrontal_HeadXAccel.csv", encoding="utf-8-sig") as fh:
+    with open(data / "nbdl_15g_frontal_sled" / "NBDL_15gFrontal_HeadXAccel.csv", encoding="utf-8-sig") as fh:
         rows = list(csv.reader(fh))[1:]
     columns = np.array([[float(v) for v in row] for row in rows])
     _, ref = resample_to(columns[:, 1], 2000.0, FS)
@@ -86,8 +85,8 @@ def _peer_scores(ref: np.ndarray, tst: np.ndarray):
 
 
 @pytest.mark.parametrize("name", sorted(PAIRS))
-def test_scores_agree_with_peer(name):
-    ref, tst = PAIRS[name]()
+def test_scores_agree_with_peer(name, real_data):
+    ref, tst = PAIRS[name](real_data)
     ours = iso18571(ref, tst, FS)
     peer, peer_shift = _peer_scores(ref, tst)
     assert abs(round(ours.phase_shift_s * FS)) == peer_shift

@@ -8,10 +8,9 @@ import pytest
 from msgs_py.catalogue import CATALOGUE, DROP_RIG_CHANNELS, G0
 
 from sim_nodes.solver import load_scenario, simulate
-from sim_nodes.solver.calibrate import bottoming_miss, double_peak_miss
+from rig_nodes.core.calibration import bottoming_miss, double_peak_miss
 from sim_nodes.solver.daq import acquire, sensor_models
 from sim_nodes.solver.model import LUMBAR, SHOULDER_BELT, integrate
-from sim_nodes.solver.simulate import CRUSH_END_FRACTION
 
 
 @pytest.fixture(scope="module")
@@ -21,7 +20,7 @@ def nominal():
 
 def test_free_fall_speed_and_events(nominal):
     assert math.sqrt(2 * G0 * 3.05) == pytest.approx(7.734, abs=5e-4)
-    assert nominal.summary["impact_speed_mps"] == pytest.approx(7.734, abs=5e-4)
+    assert nominal.impact_speed_mps == pytest.approx(7.734, abs=5e-4)
     events = nominal.events
     assert events["release"] == pytest.approx(-math.sqrt(2 * 3.05 / G0), rel=1e-12)
     assert events["armed"] < events["release"] < events["impact"] == 0.0 < events["end"]
@@ -105,20 +104,6 @@ def test_halving_the_step_changes_the_lumbar_peak_by_less_than_half_a_percent():
     assert abs(coarse - fine) / fine < 0.005
 
 
-def test_calibration_reproduces_the_published_drop_test(nominal):
-    s = nominal.summary
-    assert 6670.0 <= s["lumbar_peak_n"] <= 6900.0
-    assert s["lumbar_peak_count"] == 2
-    assert len(s["lumbar_peak_times_s"]) == 2
-    assert 11900.0 <= s["seat_ea_plateau_n"] <= 12700.0
-    assert s["subfloor_residual_front_m"] == pytest.approx(0.112, abs=0.008)
-    assert s["subfloor_residual_rear_m"] == pytest.approx(0.088, abs=0.008)
-    # the subfloor crushes first (95 % of its final set), then the seat strokes
-    assert CRUSH_END_FRACTION == 0.95
-    assert s["seat_ea_stroke_start_s"] > s["subfloor_crush_end_s"] > 0.0
-    assert s["seat_stroke_max_m"] < 0.130  # no bottoming in the nominal test
-
-
 def test_shoulder_belt_only_pulls_and_relieves_the_lumbar_spine(nominal):
     raw = nominal.raw
     slack = nominal.raw.model.belt_slack_m
@@ -163,8 +148,9 @@ def test_short_drop_is_held_until_release_and_stiffer_absorber_strokes_less():
     ch = short.channels
     held = ch.time < short.events["release"] - 1e-4
     np.testing.assert_allclose(ch.channels["carriage_az"][held], G0)  # hanging: reads +1 g
-    assert short.summary["impact_speed_mps"] == pytest.approx(math.sqrt(2 * G0 * 0.005), rel=0.02)
+    assert short.impact_speed_mps == pytest.approx(math.sqrt(2 * G0 * 0.005), rel=0.02)
     base = load_scenario("drop-3m05")
     stiff = simulate(base.with_overrides(["seat.ea.plateau_n=14000", "seat.ea.peak_n=16000"]))
     nominal = simulate(base)
-    assert stiff.summary["seat_stroke_max_m"] < nominal.summary["seat_stroke_max_m"]
+    stroke = "seat_stroke"
+    assert stiff.channels.channels[stroke].max() < 0.9 * nominal.channels.channels[stroke].max()

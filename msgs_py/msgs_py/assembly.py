@@ -9,8 +9,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .blocks import Block
-from .channelset import ChannelSet
+from msgs_py.blocks import Block
+from msgs_py.channelset import ChannelSet
 
 
 @dataclass

@@ -18,11 +18,11 @@ import numpy as np
 from rosbags.highlevel import AnyReader
 from rosbags.rosbag2 import StoragePlugin, Writer
 
-from . import interfaces, topics
-from .assembly import ChannelAssembler, Gap, add_block, overlapping
-from .blocks import EVENT_NAMES, Block
-from .cdr import decode_blocks
-from .channelset import ChannelSet
+from msgs_py import interfaces, topics
+from msgs_py.assembly import ChannelAssembler, Gap, add_block, overlapping
+from msgs_py.blocks import EVENT_NAMES, Block
+from msgs_py.cdr import decode_blocks
+from msgs_py.channelset import ChannelSet
 
 
 class BagError(ValueError):
@@ -242,7 +242,7 @@ def write_channelset_bag(path: str | os.PathLike, chset: ChannelSet, *, test_id:
     ``filtered`` (same time base) adds the filtered stage beside ``chset``'s, as a recording
     of the live graph has it; its blocks carry ``filter_type`` and ``cfc_class``.
     """
-    from .blocks import block_size_for, iter_blocks
+    from msgs_py.blocks import block_size_for, iter_blocks
 
     topic_of = topics.raw_topic if stage == "raw" else topics.filtered_topic
     with BagWriter(path, overwrite=overwrite) as bag:

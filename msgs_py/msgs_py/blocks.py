@@ -6,10 +6,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .channelset import ChannelSet
+from msgs_py.channelset import ChannelSet
 
 FILTER_NONE, FILTER_CFC_SAE, FILTER_CFC_ISO = 0, 1, 2
 FILTER_TYPES = {"none": FILTER_NONE, "sae": FILTER_CFC_SAE, "iso": FILTER_CFC_ISO}
+# the CFC filter variants (SAE J211-1 Appendix C, ISO 6487), as the messages' filter_type names them
+FILTER_VARIANTS: tuple[str, ...] = ("sae", "iso")
 EVENT_NAMES = ("armed", "release", "impact", "end")  # index = TestEvent constant
 
 

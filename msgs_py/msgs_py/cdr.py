@@ -18,7 +18,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from .blocks import Block
+from msgs_py.blocks import Block
 
 _CDR_LE = b"\x00\x01\x00\x00"
 _CDR_BE = b"\x00\x00\x00\x00"

@@ -5,6 +5,8 @@ RAW_PREFIX = "rig/raw"
 FILTERED_PREFIX = "rig/filtered"
 FRAMES_PREFIX = "rig/frames"  # one SampleFrame topic per stage: rig/frames/raw, .../filtered
 STAGES = ("raw", "filtered")
+# how a stage travels: one SampleBlock topic per channel, or one SampleFrame topic of all channels
+TRANSPORTS = ("blocks", "frames")
 EVENTS = "rig/events"
 CRITERIA = "rig/criteria"
 COMPARISON = "rig/comparison"
@@ -74,3 +76,9 @@ def stage_of(topic: str) -> str | None:
     """Stage of a sample-block or sample-frame topic; None for any other topic."""
     block = channel_of(topic)
     return block[0] if block is not None else frame_stage_of(topic)
+
+
+def check_transport(transport: str) -> str:
+    if transport not in TRANSPORTS:
+        raise ValueError(f"parameter transport: {transport!r} is not one of {', '.join(TRANSPORTS)}")
+    return transport

@@ -14,11 +14,11 @@ from rigtwin_interfaces.msg import TestEvent
 
 from msgs_py import topics
 from msgs_py.blocks import block_size_for, iter_blocks
-from msgs_py.ros_codecs import event_to_msg
-from msgs_py.ros_common import LATCHED_QOS, run_node, stop_soon
-from msgs_py.streams import StreamPublisher, stream_topics
+from msgs_py.ros.messages import event_to_msg
+from msgs_py.ros.runtime import LATCHED_QOS, run_node, stop_soon
+from msgs_py.ros.streams import StreamPublisher, stream_topics
 
-from .solver import load_scenario, simulate
+from sim_nodes.solver import load_scenario, simulate
 
 
 class SimulatorNode(Node):

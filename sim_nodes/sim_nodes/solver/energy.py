@@ -5,7 +5,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .model import ELEMENT_FAMILY, TRANSLATIONAL, RawResult
+from sim_nodes.solver.model import ELEMENT_FAMILY, TRANSLATIONAL, RawResult
 
 
 @dataclass(frozen=True)

@@ -25,8 +25,8 @@ from numba import njit
 
 from msgs_py.catalogue import G0
 
-from . import elements as el
-from .scenario import Scenario
+from sim_nodes.solver import elements as el
+from sim_nodes.solver.scenario import Scenario
 
 # degrees of freedom
 CARRIAGE, FLOOR, PITCH, BUCKET, PAN, FLESH, PELVIS, TORSO, HEAD, LEGS = range(10)

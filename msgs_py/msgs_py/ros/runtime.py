@@ -1,0 +1,114 @@
+"""What every rigtwin node shares: QoS profiles, gap diagnostics and a clean ``main()``."""
+from __future__ import annotations
+
+import sys
+import time
+from collections.abc import Callable
+
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rclpy.duration import Duration
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+from msgs_py import topics
+from msgs_py.assembly import Gap
+
+# Deep enough that an unpaced run (about 100 blocks per channel-topic per simulated second)
+# loses nothing: the consumers count first-sample indices and report any gap anyway.
+# TRANSIENT_LOCAL: discovery is not symmetric (a publisher may see a subscription before the
+# subscriber has matched it), so a reader that matches late still gets the test from its start.
+STREAM_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=5000,
+                        reliability=ReliabilityPolicy.RELIABLE,
+                        durability=DurabilityPolicy.TRANSIENT_LOCAL)
+# Events and reports are few; late joiners (a recorder started last) still get them.
+LATCHED_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
+                         reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
+DIAGNOSTICS_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
+                             reliability=ReliabilityPolicy.RELIABLE)
+
+
+class GapReporter:
+    """Publishes stream gaps/overlaps of a node on /diagnostics (diagnostic_msgs)."""
+
+    def __init__(self, node: Node) -> None:
+        self._node = node
+        self._pub = node.create_publisher(DiagnosticArray, topics.DIAGNOSTICS, DIAGNOSTICS_QOS)
+        self.gaps: list[Gap] = []
+
+    def report(self, gap: Gap, topic: str) -> None:
+        self.gaps.append(gap)
+        kind = "gap" if gap.missing > 0 else "overlap"
+        self._node.get_logger().warning(
+            f"{kind} on {topic}: expected index {gap.expected_index}, got {gap.received_index}")
+        self.publish(DiagnosticStatus.WARN, f"{kind} on {topic}", {
+            "channel_id": gap.channel_id, "expected_index": str(gap.expected_index),
+            "received_index": str(gap.received_index), "missing_samples": str(gap.missing)})
+
+    def publish(self, level: bytes, message: str, values: dict[str, str]) -> None:
+        status = DiagnosticStatus(level=level, name=self._node.get_fully_qualified_name(),
+                                  message=message, hardware_id="rigtwin",
+                                  values=[KeyValue(key=k, value=v) for k, v in values.items()])
+        array = DiagnosticArray(status=[status])
+        array.header.stamp = self._node.get_clock().now().to_msg()
+        self._pub.publish(array)
+
+
+def stop_soon(node: Node, delay_s: float = 0.2, ack_timeout_s: float = 10.0,
+              required: dict[str, int] | None = None) -> None:
+    """Have ``run_node`` stop ``node`` once its subscribers hold everything it published.
+
+    A reliable writer repairs lost samples only while it exists, and discovery is neither
+    instantaneous nor symmetric: a subscriber may not be matched yet, or not even known. So the
+    node waits (up to ``ack_timeout_s`` in all) until each publisher has matched every
+    subscriber the graph knows of its topic, and at least ``required[topic]`` of them (e.g. a
+    recorder that must get the final report), and all its data is acknowledged.
+    """
+    required = required or {}
+
+    def stop() -> None:
+        deadline = time.monotonic() + ack_timeout_s
+        for pub in node.publishers:
+            need = required.get(pub.topic_name, 0)
+            while (pub.get_subscription_count() < max(need, node.count_subscribers(pub.topic_name))
+                   and time.monotonic() < deadline):
+                time.sleep(0.01)
+            pub.wait_for_all_acked(Duration(seconds=max(0.0, deadline - time.monotonic())))
+        node.done = True
+    node.create_timer(delay_s, stop)
+
+
+def make_executor(context=None):
+    """The EventsExecutor: on 2 cores it takes ~6x more messages/s than the single-threaded one."""
+    from rclpy.experimental import EventsExecutor
+
+    return EventsExecutor(context=context)
+
+
+def run_node(factory: Callable[[], Node], args: list[str] | None = None) -> int:
+    """Spin one node until it asks to stop (``node.done``) or SIGINT/SIGTERM; always clean up."""
+    rclpy.init(args=args if args is not None else sys.argv)
+    node = None
+    code = 0
+    try:
+        node = factory()
+        executor = make_executor()
+        executor.add_node(node)
+        while rclpy.ok() and not getattr(node, "done", False):
+            executor.spin_once(timeout_sec=0.1)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except ValueError as err:  # a bad parameter: one line, non-zero exit
+        print(f"error: {err}", file=sys.stderr)
+        code = 2
+    finally:
+        if node is not None:
+            close = getattr(node, "close", None)
+            if close is not None:
+                close()
+            node.destroy_node()
+        if rclpy.ok():
+            rclpy.shutdown()
+    return code

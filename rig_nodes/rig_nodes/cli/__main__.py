@@ -1,0 +1,3 @@
+from rig_nodes.cli.main import main
+
+raise SystemExit(main())

@@ -1,0 +1,64 @@
+"""Text the command line prints: criteria tables, comparison tables, drop-test figures, JSON."""
+from __future__ import annotations
+
+import json
+import sys
+
+
+def print_json(payload: dict) -> None:
+    json.dump(payload, sys.stdout, indent=2)
+    sys.stdout.write("\n")
+
+
+def format_criteria(criteria: list[dict]) -> str:
+    rows = [f"{'criterion':<26}{'value':>12} {'unit':<5}{'limit':>10}  {'result':<6}{'t [ms]':>9}"]
+    for c in criteria:
+        limit = "-" if c["limit"] is None else f"{c['limit']:.4g}"
+        verdict = "-" if c["pass"] is None else ("pass" if c["pass"] else "FAIL")
+        t = "-" if c["time_s"] is None else f"{c['time_s'] * 1e3:.1f}"
+        value = "-" if c["value"] is None else f"{c['value']:.4g}"
+        rows.append(f"{c['name']:<26}{value:>12} {c['unit']:<5}{limit:>10}  {verdict:<6}{t:>9}")
+    return "\n".join(rows)
+
+
+def format_comparison(result: dict, reference_label: str, test_label: str) -> str:
+    align = result["alignment"]
+    head = (f"{test_label} vs {reference_label}: aligned by {align['method']}"
+            + (f" (lag {align['lag_s'] * 1e3:.2f} ms on {align['channel']})"
+               if align["method"] != "events" else ""))
+    rows = [head, f"{'channel':<24}{'ISO R':>7} {'grade':<10}{'Z':>6}{'EP':>6}{'EM':>6}{'ES':>6}"
+                  f"{'S&G C':>8}{'wavelet':>9}{'whole r':>9}{'peak err':>10}"]
+    for e in result["channels"]:
+        if "error" in e:
+            rows.append(f"{e['channel']:<24}  undefined: {e['error']}")
+            continue
+        iso, wl = e["iso18571"], e["wavelet"]
+        peak_err = e["peak"]["abs"]["rel_error"]
+        rows.append(f"{e['channel']:<24}{iso['R']:>7.3f} {iso['grade']:<10}{iso['Z']:>6.2f}"
+                    f"{iso['EP']:>6.2f}{iso['EM']:>6.2f}{iso['ES']:>6.2f}"
+                    f"{e['sprague_geers']['C']:>8.3f}{_fmt(wl['weighted_correlation']):>9}"
+                    f"{_fmt(wl['signal_correlation']):>9}"
+                    f"{_fmt(peak_err, pct=True):>10}")
+    return "\n".join(rows)
+
+
+def format_figures(figures: dict) -> str:
+    """Drop-test figures of a run beside the published test and the band each is held to."""
+    from rig_nodes.core.drop_figures import PUBLISHED_DROP_TEST
+
+    rows = [f"{'figure':<32}{'twin':>10}  {'published':<24}{'band':<18}ok"]
+    for target in PUBLISHED_DROP_TEST:
+        value = figures[target.key]
+        band = f"{target.low * target.display_scale:g}..{target.high * target.display_scale:g}"
+        rows.append(f"{target.label:<32}{value * target.display_scale:>10.1f}  "
+                    f"{target.published:<24}{band:<18}{'yes' if target.met_by(value) else 'NO'}")
+    order_ok = figures["ea_strokes_after_subfloor"]
+    rows.append(f"{'seat EA strokes after subfloor':<32}{'yes' if order_ok else 'no':>10}  "
+                f"{'columns crush first':<24}{'':<18}{'yes' if order_ok else 'NO'}")
+    return "\n".join(rows)
+
+
+def _fmt(x, pct: bool = False) -> str:
+    if x is None:
+        return "-"
+    return f"{x * 100:+.1f}%" if pct else f"{x:.3f}"

@@ -1,0 +1,1 @@
+"""One module per ``rigtwin`` verb: ``NAME``, ``HELP``, ``add_arguments(parser)``, ``run(args)``."""

@@ -1,0 +1,46 @@
+"""``rigtwin compare``: score a test against a reference, channel by channel."""
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from rig_nodes.cli.text import format_comparison, print_json
+
+NAME = "compare"
+HELP = "score a test against a reference, channel by channel"
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("reference", type=Path, help="bag (folder or .mcap) or channel CSV")
+    p.add_argument("test", type=Path, help="bag (folder or .mcap) or channel CSV")
+    p.add_argument("--channel", dest="channels", action="append", default=[], metavar="NAME",
+                   help="compare only this channel (repeatable)")
+    p.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    p.add_argument("--report", type=Path, default=None, metavar="DIR",
+                   help="write report.json, PNG plots and report.html into DIR (must not exist)")
+
+
+def run(args: argparse.Namespace) -> int:
+    from rig_nodes.core.compare.sets import compare_sets
+    from rig_nodes.core.io.recordings import load_recording
+
+    reference, test = load_recording(args.reference), load_recording(args.test)
+    by_events = "impact" in reference.events and "impact" in test.events
+    comparison = compare_sets(reference.channels, test.channels, args.channels or None,
+                              aligned_by_events=by_events)
+    if args.report:
+        from rig_nodes.core.io.atomic import atomic_directory
+        from rig_nodes.report.comparison_html import write_comparison_report
+        from rig_nodes.report.json_report import criteria_of
+
+        with atomic_directory(args.report) as tmp:
+            write_comparison_report(tmp, comparison.reference, comparison.test, comparison.result,
+                                    reference.criteria or criteria_of(comparison.reference),
+                                    test.criteria or criteria_of(comparison.test),
+                                    title=f"{test.label} vs {reference.label}",
+                                    reference_label=reference.label, test_label=test.label)
+    if args.json:
+        print_json(comparison.result)
+    else:
+        print(format_comparison(comparison.result, reference.label, test.label))
+    return 0

@@ -1,0 +1,117 @@
+"""``rigtwin demo``: the live graph (simulator → CFC filter → evaluator, recorder, and the
+comparator against a reference bag) as separate processes on a domain of its own, then the summary
+from what was recorded."""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import time
+from pathlib import Path
+
+from msgs_py.topics import TRANSPORTS
+
+from rig_nodes.cli.text import format_comparison, format_criteria, format_figures
+
+NAME = "demo"
+HELP = "run the live graph on drop-3m05 and report"
+SCENARIO = "drop-3m05"
+# the repository's bags/ (env.sh sets RIGTWIN_ROOT; the source tree's when run from it)
+REFERENCE_BAG = (Path(os.environ.get("RIGTWIN_ROOT", Path(__file__).resolve().parents[4]))
+                 / "bags" / "drop-3m05-as-tested")
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--out", type=Path, default=None,
+                   help="output folder (default: demo-out/run-<time>; must not exist)")
+    p.add_argument("--unpaced", action="store_true", help="stream as fast as the graph takes it")
+    p.add_argument("--transport", choices=TRANSPORTS, default="blocks",
+                   help="sample streams as a SampleBlock per channel (default) or one "
+                        "SampleFrame per block period (faster unpaced)")
+    p.add_argument("--timeout", type=float, default=120.0, help="s before the demo gives up")
+    p.add_argument("--reference", type=Path, default=None,
+                   help="reference bag to compare with (default: bags/drop-3m05-as-tested)")
+    p.add_argument("--no-compare", action="store_true", help="skip the live comparison")
+
+
+def run(args: argparse.Namespace) -> int:
+    out = args.out or Path("demo-out") / time.strftime("run-%Y%m%d-%H%M%S")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    reference = None if args.no_compare else (args.reference or REFERENCE_BAG)
+    return run_demo(out, paced=not args.unpaced, transport=args.transport, timeout=args.timeout,
+                    reference=reference if reference and Path(reference).exists() else None)
+
+
+def run_demo(out: Path, paced: bool = True, timeout: float = 120.0,
+             reference: Path | None = None, transport: str = "blocks") -> int:
+    from msgs_py.bags import read_bag
+    from msgs_py.catalogue import DROP_RIG_CHANNELS
+
+    from rig_nodes.core.drop_figures import drop_figures
+    from rig_nodes.core.io.atomic import atomic_directory
+    from rig_nodes.nodes.graph import RECORDER_REPORT_SUBSCRIPTIONS, Graph, twin_parameters
+    from rig_nodes.report.json_report import write_json
+    from rig_nodes.report.plots import plot_channels
+
+    with atomic_directory(out) as tmp:
+        bag_path = tmp / SCENARIO
+        graph = Graph(log_dir=tmp / "logs")
+        t_start = time.monotonic()
+        try:
+            compare = reference is not None
+            twin = twin_parameters(bag_path, transport=transport, comparator=compare)
+            graph.start("recorder", "rig_nodes", "recorder", twin["recorder"])
+            if compare:
+                graph.start("comparator", "rig_nodes", "comparator",
+                            {"report_dir": str(tmp / "comparison"), "exit_when_done": True,
+                             "report_subscribers": RECORDER_REPORT_SUBSCRIPTIONS})
+                graph.start("player", "rig_nodes", "player",
+                            {"bag": str(Path(reference).resolve()), "namespace": "ref",
+                             "rate": 1.0 if paced else 0.0, "wait_for_subscribers": 1,
+                             "stages": ["filtered"]})
+            graph.start("evaluator", "rig_nodes", "evaluator",
+                        {**twin["evaluator"], "report_path": str(tmp / "criteria-live.json")})
+            graph.start("cfc_filter", "rig_nodes", "cfc_filter", {**twin["cfc_filter"], "cfc": 180})
+            graph.start("simulator", "sim_nodes", "simulator",
+                        {**twin["simulator"], "scenario": SCENARIO, "paced": paced,
+                         "test_id": f"{SCENARIO}-demo", "start_delay": 0.5})
+            graph.wait(["simulator", "evaluator", "recorder"]
+                       + (["player", "comparator"] if compare else []), t_start + timeout)
+        finally:
+            graph.stop()
+        wall = time.monotonic() - t_start
+        contents = read_bag(bag_path)
+        raw, filtered = contents.raw, contents.filtered
+        if raw is None or filtered is None:
+            raise RuntimeError(f"the recorded bag lacks {'raw' if raw is None else 'filtered'} blocks")
+        missing = [c for c in DROP_RIG_CHANNELS if c not in filtered.channels]
+        if missing:
+            raise RuntimeError(f"channels missing from the recording: {', '.join(missing)}")
+        lost = sum(g.missing for g in contents.gaps if g.missing > 0)
+        figures = drop_figures(filtered).to_dict()
+        plots = plot_channels(filtered, tmp, f"{SCENARIO} (twin, CFC 180)")
+        report = {"test_id": contents.test_id, "scenario": SCENARIO, "domain_id": graph.domain_id,
+                  "paced": paced, "transport": transport, "wall_s": wall, "lost_samples": lost,
+                  "criteria_final": contents.criteria_final, "criteria": contents.criteria,
+                  "drop_figures": figures, "topics": contents.topics,
+                  "plots": [p.name for p in plots]}
+        comparison = None
+        if compare:
+            comparison = json.loads((tmp / "comparison" / "report.json").read_text())
+            report["comparison"] = {"reference": str(reference), **comparison["comparison"]}
+        write_json(tmp / "report.json", report)
+    print(f"rigtwin demo: {SCENARIO}, live graph on ROS domain {graph.domain_id} "
+          f"({'paced' if paced else 'unpaced'}, {transport}, {wall:.1f} s wall, "
+          f"{lost} samples lost)\n")
+    print("Injury criteria (final report of the evaluator node, CFC 180 channels)")
+    print(format_criteria(contents.criteria))
+    print("\nCalibration figures against the published drop test (REFERENCE.md §1 B)")
+    print(format_figures(figures))
+    if comparison is not None:
+        print(f"\nLive comparison with the reference bag {reference} (comparator node)")
+        print(format_comparison(comparison["comparison"], comparison["reference"],
+                                comparison["test"]))
+    print(f"\nwrote {out}/: {SCENARIO}/ (MCAP bag), report.json, "
+          + ", ".join(p.name for p in plots)
+          + (", comparison/ (report.html, report.json, plots)" if comparison else ""))
+    return 0

@@ -1,0 +1,68 @@
+"""``rigtwin simulate``: an offline solver run, no ROS graph."""
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+from msgs_py.blocks import FILTER_CFC_SAE
+from msgs_py.channelset import ChannelSet
+
+from rig_nodes.cli.text import format_criteria
+
+NAME = "simulate"
+HELP = "offline solver run, no ROS graph"
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("scenario", help="scenario name (see `rigtwin scenarios`) or YAML path")
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="PATH=VALUE",
+                   help="override a scenario parameter (repeatable)")
+    p.add_argument("--format", choices=("mcap", "csv"), default="mcap")
+    p.add_argument("--seed", type=int, default=0, help="seed of the sensor-noise generator")
+    p.add_argument("--noise", action="store_true", help="add the scenario's DAQ sensor noise")
+    p.add_argument("--out", required=True, type=Path, help="output folder (must not exist)")
+
+
+def run(args: argparse.Namespace) -> int:
+    from sim_nodes.solver import load_scenario, simulate
+
+    from rig_nodes.core.cfc import filter_channelset
+    from rig_nodes.core.io.atomic import atomic_directory
+    from rig_nodes.report.json_report import criteria_of, write_json
+
+    overrides = list(args.overrides) + (["daq.enabled=true"] if args.noise else [])
+    scenario = load_scenario(args.scenario, overrides)
+    t_wall = time.perf_counter()
+    result = simulate(scenario, seed=args.seed)
+    wall = time.perf_counter() - t_wall
+    raw = result.channels
+    filtered = filter_channelset(raw)
+    criteria = criteria_of(filtered)
+    report = simulation_report(scenario.name, result.events, filtered, criteria)
+    with atomic_directory(args.out) as tmp:
+        if args.format == "csv":
+            from rig_nodes.core.io.csv_io import write_channel_csv
+
+            write_channel_csv(tmp / "channels.csv", raw)
+        else:
+            from msgs_py.bags import write_channelset_bag
+
+            write_channelset_bag(tmp / scenario.name, raw, test_id=scenario.name,
+                                 scenario=scenario.name, events=result.events, criteria=criteria,
+                                 filtered=filtered, filter_type=FILTER_CFC_SAE, cfc_class=180)
+        write_json(tmp / "report.json", report)
+    print(format_criteria(criteria))
+    print(f"\nsimulated {raw.n_samples / raw.fs:.3f} s in {wall:.3f} s wall; wrote {args.out}")
+    return 0
+
+
+def simulation_report(scenario: str, events: dict[str, float], filtered: ChannelSet,
+                      criteria: list[dict]) -> dict:
+    from rig_nodes.core.drop_figures import drop_figures
+
+    figures = drop_figures(filtered).to_dict() if "lumbar_fz" in filtered.channels else {}
+    return {"scenario": scenario, "sample_rate_hz": filtered.fs, "t0_s": filtered.t0,
+            "n_samples": filtered.n_samples, "events": events,
+            "criteria_filter": "CFC per catalogue default (SAE J211-1)", "criteria": criteria,
+            "drop_figures": figures}

@@ -1,0 +1,183 @@
+"""Calibration of the drop-3m05 model against the published test results (REFERENCE §1 B),
+measured from the model's channels with the same definitions as a recording (drop_figures).
+
+Only the parameters tagged ``calibrated`` in the scenario move; published values stay fixed.
+The search is a bounded differential evolution over :data:`CALIBRATED`, minimising
+:func:`objective`: the squared misses of the targets scaled by their tolerance bands, plus graded
+terms for the qualitative results (a clear double lumbar peak, the seat stroking after the
+subfloor crush, no bottoming of seat or columns) so the search has a slope towards them.  Run as
+a script to print the best parameter set as overrides::
+
+    python -m rig_nodes.core.calibration [--maxiter N] [--seed S]
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import differential_evolution
+from scipy.signal import find_peaks
+
+from sim_nodes.solver import elements as el
+from sim_nodes.solver.model import COLUMNS, CRUSH_ELEMENTS, LUMBAR, RawResult
+from sim_nodes.solver.scenario import Scenario, ScenarioError, load_scenario
+from sim_nodes.solver.simulate import SimResult, simulate
+
+from rig_nodes.core.drop_figures import PUBLISHED_DROP_TEST, drop_figures
+
+
+TARGETS = tuple(t for t in PUBLISHED_DROP_TEST if t.key != "lumbar_peak_count")
+EXPECTED_LUMBAR_PEAKS = next(t.low for t in PUBLISHED_DROP_TEST if t.key == "lumbar_peak_count")
+WANTED_LEAD_S = 0.001  # seat EA stroke start after the subfloor crush end, with a margin
+# Margins of the double peak over the major-peak definition of the summary (≥ 50 % of the
+# maximum, prominence ≥ 10 % of it), so that the calibrated peaks do not hang on a threshold
+WANTED_HEIGHT, WANTED_PROMINENCE = 0.6, 0.15
+EXCLUDED_PROMINENCE = 0.05
+PEAK_SHAPE_SCALE = 0.02
+BOTTOMING_FORCE_SCALE_N = 2000.0  # column force above its crush law that costs as much as one band
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """A calibrated scenario parameter and its search range (``log``: search its logarithm)."""
+
+    path: str
+    low: float
+    high: float
+    log: bool = False
+
+
+CALIBRATED = (
+    Parameter("atd.upper_torso_kg", 30.5, 35.5),  # 35-40 kg above the lumbar load cell with head
+    Parameter("atd.lumbar.stiffness_npm", 2.0e5, 3.0e6, log=True),
+    Parameter("atd.lumbar.damping_nspm", 500.0, 1.0e4, log=True),
+    Parameter("cushion.thickness_m", 0.051, 0.114),  # the published foam range
+    Parameter("cushion.elastic.exponential_a_n", 100.0, 5000.0, log=True),
+    Parameter("cushion.elastic.exponential_b_per_m", 10.0, 100.0),
+    Parameter("cushion.elastic.densification_n", 100.0, 1.0e4, log=True),
+    Parameter("cushion.prony.g_inf", 0.2, 0.8),
+    Parameter("seat.bucket_mass_kg", 6.0, 15.0),
+    Parameter("seat.ea.peak_n", 11500.0, 16000.0),
+    Parameter("seat.ea.peak_decay_m", 0.001, 0.02, log=True),
+    Parameter("seat.ea.rate_factor", 1.05, 1.25),
+    Parameter("seat.shoulder_belt.stiffness_npm", 1.0e3, 6.0e4, log=True),
+    Parameter("seat.shoulder_belt.slack_m", 0.0, 0.05),
+    Parameter("subfloor.columns.peak_n", 5600.0, 9000.0),
+    Parameter("subfloor.columns.rate_factor", 1.05, 1.2),
+    Parameter("subfloor.columns.plateau_rise_n", 0.0, 1100.0),  # "slight": at most 20 %
+    Parameter("floor.seat_x_m", -0.05, 0.06),
+    Parameter("floor.mass_kg", 20.0, 55.0),  # whole drop mass stays within 110-150 kg
+)
+
+
+def overrides_for(x: np.ndarray, base: Scenario) -> list[str]:
+    """``PATH=VALUE`` overrides of the parameter vector ``x`` (search coordinates)."""
+    out = []
+    for value, parameter in zip(x, CALIBRATED):
+        real = math.exp(value) if parameter.log else float(value)
+        out.append(f"{parameter.path}={real!r}")
+        if parameter.path == "cushion.prony.g_inf":
+            weights = np.asarray(base.get("cushion.prony.weights"), dtype=float)
+            scaled = weights / weights.sum() * (1.0 - real)
+            out.append("cushion.prony.weights=[" + ", ".join(repr(float(w)) for w in scaled) + "]")
+    return out
+
+
+def misfit(figures: dict) -> float:
+    """Scaled squared target misses plus penalties for the qualitative results."""
+    cost = sum(((figures[t.key] - t.value) / t.tolerance) ** 2 for t in TARGETS)
+    cost += 4.0 * (figures["lumbar_peak_count"] - EXPECTED_LUMBAR_PEAKS) ** 2
+    # the subfloor crushes first, then the seat strokes: a lead short of WANTED_LEAD_S is
+    # penalised per millisecond
+    lead = figures["seat_ea_stroke_start_s"] - figures["subfloor_crush_done_s"]
+    if not math.isfinite(lead):
+        return 1e6
+    cost += (min(lead - WANTED_LEAD_S, 0.0) / 0.001) ** 2
+    cost += (max(figures["seat_stroke_max_m"] - 0.12, 0.0) / 0.002) ** 2  # no bottoming
+    return float(cost) if math.isfinite(cost) else 1e6
+
+
+def double_peak_miss(lumbar: np.ndarray) -> float:
+    """Graded miss of "exactly two clear lumbar peaks" (0 when met with the margins above).
+
+    The peak count alone is a step the search cannot climb; this scores the second most
+    prominent local maximum against the wanted height and prominence, and the third against
+    the prominence a minor wiggle may have, all as fractions of the maximum.
+    """
+    top = float(lumbar.max())
+    if not top > 0.0:
+        return 1e6
+    index, shape = find_peaks(lumbar, prominence=0.0)
+    order = np.argsort(shape["prominences"])[::-1]
+    heights = list(lumbar[index[order]] / top) + [0.0] * (EXPECTED_LUMBAR_PEAKS + 1)
+    prominences = list(shape["prominences"][order] / top) + [0.0] * (EXPECTED_LUMBAR_PEAKS + 1)
+    second = EXPECTED_LUMBAR_PEAKS - 1
+    miss = (max(WANTED_HEIGHT - heights[second], 0.0) / PEAK_SHAPE_SCALE) ** 2
+    miss += (max(WANTED_PROMINENCE - prominences[second], 0.0) / PEAK_SHAPE_SCALE) ** 2
+    miss += (max(prominences[second + 1] - EXCLUDED_PROMINENCE, 0.0) / PEAK_SHAPE_SCALE) ** 2
+    return float(miss)
+
+
+def bottoming_miss(raw: RawResult) -> float:
+    """Graded miss of "no subfloor column densifies" (0 when none does).
+
+    A column that bottoms stops at the densification onset whatever else changes, so its
+    residual stroke gives the search no slope; the force it takes above the highest load of its
+    crush law before densification (peak or end of the rising plateau, at full rate) does.
+    """
+    miss = 0.0
+    for column in COLUMNS:
+        p = raw.model.crush[CRUSH_ELEMENTS.index(column)]
+        highest = p[el.CRUSH_FORCE_SCALE] * p[el.CRUSH_RATE_FACTOR] * max(
+            p[el.CRUSH_PEAK], p[el.CRUSH_PLATEAU]
+            + p[el.CRUSH_PLATEAU_SLOPE] * p[el.CRUSH_DENSIFICATION_ONSET])
+        excess = float(raw.force[:, column].max()) - highest
+        miss += (max(excess, 0.0) / BOTTOMING_FORCE_SCALE_N) ** 2
+    return miss
+
+
+def objective(result: SimResult) -> float:
+    """What the search minimises: the sum of the three misses above."""
+    return misfit(drop_figures(result.channels).to_dict()) + double_peak_miss(result.raw.force[:, LUMBAR]) \
+        + bottoming_miss(result.raw)
+
+
+def evaluate(x: np.ndarray, base: Scenario) -> float:
+    try:
+        scenario = base.with_overrides(overrides_for(x, base))
+    except ScenarioError:
+        return 1e6
+    return objective(simulate(scenario))
+
+
+def calibrate(base: Scenario, maxiter: int = 40, seed: int = 0,
+              popsize: int = 8) -> tuple[list[str], SimResult]:
+    """Best overrides found for ``base`` and the run they give."""
+    bounds = [(math.log(p.low), math.log(p.high)) if p.log else (p.low, p.high)
+              for p in CALIBRATED]
+    x0 = np.array([math.log(base.get(p.path)) if p.log else base.get(p.path) for p in CALIBRATED])
+    x0 = np.clip(x0, [b[0] for b in bounds], [b[1] for b in bounds])
+    result = differential_evolution(evaluate, bounds, args=(base,), maxiter=maxiter,
+                                    popsize=popsize, seed=seed, x0=x0, tol=1e-8, polish=False)
+    best = overrides_for(result.x, base)
+    return best, simulate(base.with_overrides(best))
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--scenario", default="drop-3m05")
+    parser.add_argument("--maxiter", type=int, default=40)
+    parser.add_argument("--popsize", type=int, default=8)
+    parser.add_argument("--seed", type=int, default=0)
+    args = parser.parse_args()
+    base = load_scenario(args.scenario)
+    best, result = calibrate(base, args.maxiter, args.seed, args.popsize)
+    print(json.dumps({"overrides": best, "figures": drop_figures(result.channels).to_dict(),
+                      "objective": objective(result)}, indent=2))
+
+
+if __name__ == "__main__":
+    main()

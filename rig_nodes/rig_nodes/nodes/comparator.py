@@ -1,0 +1,196 @@
+"""Comparator node: pairs each live channel with its reference channel (e.g. a bag replayed
+under /ref), aligns them, accumulates, and publishes running and final ComparisonReports;
+at the end it writes the report files (report.json, PNG plots, report.html)."""
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+from rclpy.node import Node
+from rcl_interfaces.msg import ParameterDescriptor
+from rigtwin_interfaces.msg import ChannelScore, ComparisonReport, TestEvent
+
+from msgs_py import topics
+from msgs_py.assembly import ChannelAssembler, add_block, overlapping
+from msgs_py.catalogue import DROP_RIG_CHANNELS
+from msgs_py.channelset import ChannelSet
+from msgs_py.blocks import Block
+from msgs_py.ros.messages import event_name, stamp_msg
+from msgs_py.ros.runtime import LATCHED_QOS, GapReporter, run_node, stop_soon
+from msgs_py.ros.streams import subscribe_stream
+
+from rig_nodes.core.compare.sets import SetComparison, channel_score_fields, compare_sets
+
+
+class _Side:
+    """One side (live or reference) of the comparison: its streams and its events."""
+
+    def __init__(self) -> None:
+        self.assemblers: dict[str, ChannelAssembler] = {}
+        self.events: dict[str, float] = {}
+        self.end_index: int | None = None
+        self.test_id = ""
+        self.last_block_at: float | None = None
+
+    def complete(self, channels: list[str]) -> bool:
+        return self.end_index is not None and all(
+            c in self.assemblers and self.assemblers[c].next_index >= self.end_index
+            for c in channels)
+
+    def channelset(self, channels: list[str]) -> ChannelSet | None:
+        return overlapping({c: self.assemblers[c] for c in channels if c in self.assemblers},
+                           min_samples=16)
+
+
+class ComparatorNode(Node):
+    def __init__(self, **node_options) -> None:
+        super().__init__("comparator", **node_options)
+        p = self.declare_parameter
+        p("namespace", "", ParameterDescriptor(description="namespace of the live rig"))
+        p("reference_namespace", "ref", ParameterDescriptor(
+            description="namespace of the reference (a bag player)"))
+        p("stage", "filtered", ParameterDescriptor(description="filtered or raw blocks"))
+        p("channels", list(DROP_RIG_CHANNELS), ParameterDescriptor(description="channels"))
+        p("report_period", 1.0, ParameterDescriptor(description="s between running reports"))
+        p("final_timeout", 5.0, ParameterDescriptor(
+            description="s after both ENDs to wait for incomplete channels"))
+        p("idle_end", 2.0, ParameterDescriptor(
+            description="s without new blocks after which a side without END events has ended"))
+        p("report_dir", "", ParameterDescriptor(description="write the final report files here"))
+        p("exit_when_done", False, ParameterDescriptor(description="stop after the final report"))
+        p("report_subscribers", 0, ParameterDescriptor(
+            description="with exit_when_done: subscriptions the final report must reach first"))
+        g = lambda name: self.get_parameter(name).value  # noqa: E731
+        stage = topics.check_stage(g("stage"), "parameter stage")
+        self.channels = list(g("channels"))
+        if not self.channels:
+            raise ValueError("parameter channels: at least one channel is needed")
+        self.report_dir = g("report_dir")
+        self.final_timeout = float(g("final_timeout"))
+        self.idle_end = float(g("idle_end"))
+        self.exit_when_done = bool(g("exit_when_done"))
+        self.report_subscribers = int(g("report_subscribers"))
+        self.gaps = GapReporter(self)
+        self.sides = {"test": _Side(), "reference": _Side()}
+        self.pub = self.create_publisher(ComparisonReport, topics.comparison_topic(g("namespace")),
+                                         LATCHED_QOS)
+        for side, ns in (("test", g("namespace")), ("reference", g("reference_namespace"))):
+            subscribe_stream(self, stage, ns, self.channels,
+                             lambda blocks, _stamp, test_id, s=side: self.on_blocks(
+                                 s, blocks, test_id))
+            self.create_subscription(TestEvent, topics.events_topic(ns),
+                                     lambda m, s=side: self.on_event(s, m), LATCHED_QOS)
+        self.create_timer(float(g("report_period")), self.on_timer)
+        self.changed = False
+        self.both_ended_at: float | None = None
+        self.final_result: dict | None = None
+        self.done = False
+
+    def on_blocks(self, side: str, blocks: list[Block], test_id: str) -> None:
+        s = self.sides[side]
+        for block in blocks:
+            gap = add_block(s.assemblers, block)
+            if gap is not None:
+                self.gaps.report(gap, f"{side}/{block.channel_id}")
+        s.test_id = test_id
+        s.last_block_at = time.monotonic()
+        self.changed = True
+        self._final_if_complete()
+
+    def on_event(self, side: str, msg: TestEvent) -> None:
+        s = self.sides[side]
+        name = event_name(msg)
+        s.events[name] = msg.test_time
+        s.test_id = msg.test_id
+        if name == "end":
+            s.end_index = int(msg.sample_index)
+            if all(x.end_index is not None for x in self.sides.values()):
+                self.both_ended_at = time.monotonic()
+        self._final_if_complete()
+
+    def _compare(self) -> SetComparison | None:
+        ref = self.sides["reference"].channelset(self.channels)
+        test = self.sides["test"].channelset(self.channels)
+        if ref is None or test is None:
+            return None
+        by_events = all("impact" in s.events for s in self.sides.values())
+        try:
+            return compare_sets(ref, test, aligned_by_events=by_events)
+        except ValueError as err:  # e.g. no overlap yet: wait for more data
+            self.get_logger().debug(f"no comparison yet: {err}")
+            return None
+
+    def _publish(self, comparison: SetComparison, final: bool) -> None:
+        msg = ComparisonReport()
+        msg.header.stamp = stamp_msg(self.get_clock().now().nanoseconds)
+        msg.header.frame_id = "rig"
+        msg.test_id = self.sides["test"].test_id
+        msg.reference_id = self.sides["reference"].test_id
+        msg.final = final
+        res = comparison.result
+        msg.evaluated_until = res["t0_s"] + res["n_samples"] / res["fs_hz"]
+        for entry in res["channels"]:
+            score = ChannelScore()
+            score.lag = res["alignment"]["lag_s"]
+            for key, value in channel_score_fields(entry).items():
+                setattr(score, key, value)
+            msg.channels.append(score)
+        self.pub.publish(msg)
+
+    def on_timer(self) -> None:
+        if self.final_result is not None:
+            return
+        if self.changed:
+            self.changed = False
+            comparison = self._compare()
+            if comparison is not None:
+                self._publish(comparison, final=False)
+        now = time.monotonic()
+        if self.both_ended_at and now - self.both_ended_at > self.final_timeout:
+            self.get_logger().warning("final comparison without complete channels")
+            self._final()
+        elif all(s.end_index is not None or (s.last_block_at is not None
+                                             and now - s.last_block_at > self.idle_end)
+                 for s in self.sides.values()) and not self.both_ended_at:
+            # recordings without test events (e.g. imported data) end when their data stop
+            self._final()
+
+    def _final_if_complete(self) -> None:
+        if self.final_result is None and all(s.complete(self.channels) for s in self.sides.values()):
+            self._final()
+
+    def _final(self) -> None:
+        comparison = self._compare()
+        if comparison is None:
+            self.get_logger().error("nothing to compare at the end of the test")
+            self.final_result = {"channels": []}
+        else:
+            self._publish(comparison, final=True)
+            self.final_result = comparison.result
+            if self.report_dir:
+                self._write_reports(comparison)
+        self.get_logger().info("final comparison report published")
+        if self.exit_when_done:
+            # the latched report needs its publisher alive until the subscribers have it
+            stop_soon(self, required={self.pub.topic_name: self.report_subscribers})
+
+    def _write_reports(self, comparison: SetComparison) -> None:
+        from rig_nodes.report.json_report import criteria_of
+        from rig_nodes.report.comparison_html import write_comparison_report
+
+        out = Path(self.report_dir)
+        out.mkdir(parents=True, exist_ok=True)
+        write_comparison_report(out, comparison.reference, comparison.test, comparison.result,
+                                criteria_of(comparison.reference), criteria_of(comparison.test),
+                                title=f"{self.sides['test'].test_id} vs "
+                                      f"{self.sides['reference'].test_id}",
+                                reference_label=self.sides["reference"].test_id or "reference",
+                                test_label=self.sides["test"].test_id or "test")
+
+
+def main(args: list[str] | None = None) -> int:
+    return run_node(ComparatorNode, args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,133 @@
+"""Evaluator node: injury criteria of the filtered channels, running while the test runs and
+final at its end (rigtwin_interfaces/CriteriaReport on /rig/criteria)."""
+from __future__ import annotations
+
+import time
+
+from rclpy.node import Node
+from rcl_interfaces.msg import ParameterDescriptor
+from rigtwin_interfaces.msg import CriteriaReport, TestEvent
+
+from msgs_py import topics
+from msgs_py.assembly import ChannelAssembler, add_block, overlapping
+from msgs_py.catalogue import DROP_RIG_CHANNELS, check_channels
+from msgs_py.blocks import Block
+from msgs_py.ros.messages import criteria_to_msg, event_name
+from msgs_py.ros.runtime import LATCHED_QOS, GapReporter, run_node, stop_soon
+from msgs_py.ros.streams import subscribe_stream
+
+from rig_nodes.core.criteria import evaluate
+from rig_nodes.report.json_report import criteria_dicts, write_json
+
+
+class EvaluatorNode(Node):
+    def __init__(self, **node_options) -> None:
+        super().__init__("evaluator", **node_options)
+        p = self.declare_parameter
+        p("namespace", "", ParameterDescriptor(description="topic namespace of the rig"))
+        p("source", "filtered", ParameterDescriptor(description="filtered or raw blocks"))
+        p("channels", list(DROP_RIG_CHANNELS), ParameterDescriptor(description="channels to evaluate"))
+        p("report_period", 0.1, ParameterDescriptor(description="s between running reports"))
+        p("final_timeout", 10.0, ParameterDescriptor(
+            description="s after END to wait for channels that are still incomplete"))
+        p("report_path", "", ParameterDescriptor(description="write the final report.json here"))
+        p("exit_when_done", False, ParameterDescriptor(description="stop after the final report"))
+        p("report_subscribers", 0, ParameterDescriptor(
+            description="with exit_when_done: subscriptions the final report must reach first"))
+        g = lambda name: self.get_parameter(name).value  # noqa: E731
+        ns, source = g("namespace"), g("source")
+        topics.check_stage(source, "parameter source")
+        channels = self.channels = check_channels(g("channels"), "parameter channels")
+        self.report_path = g("report_path")
+        self.final_timeout = float(g("final_timeout"))
+        self.exit_when_done = bool(g("exit_when_done"))
+        self.report_subscribers = int(g("report_subscribers"))
+        self.gaps = GapReporter(self)
+        self.pub = self.create_publisher(CriteriaReport, topics.criteria_topic(ns), LATCHED_QOS)
+        subscribe_stream(self, source, ns, channels, self.on_blocks)
+        self.create_subscription(TestEvent, topics.events_topic(ns), self.on_event, LATCHED_QOS)
+        self.create_timer(float(g("report_period")), self.on_timer)
+        self._reset()
+        self.final_report: list[dict] | None = None
+        self.done = False
+
+    def _reset(self) -> None:
+        self.assemblers: dict[str, ChannelAssembler] = {}
+        self.test_id = ""
+        self.end_index: int | None = None
+        self.end_seen_at: float | None = None
+        self.changed = False
+        self._next_running = 0.0
+
+    def on_blocks(self, blocks: list[Block], _stamp_ns: int, test_id: str) -> None:
+        for block in blocks:
+            gap = add_block(self.assemblers, block)
+            if gap is not None:
+                self.gaps.report(gap, block.channel_id)
+        self.test_id = test_id
+        self.changed = True
+        self._finalise_if_complete()
+
+    def on_event(self, msg: TestEvent) -> None:
+        name = event_name(msg)
+        if name == "armed" and self.end_index is not None:
+            self._reset()
+        if name == "end":
+            self.end_index = int(msg.sample_index)
+            self.end_seen_at = time.monotonic()
+            self.test_id = msg.test_id
+            self._finalise_if_complete()
+
+    def _evaluate(self, final: bool) -> list[dict]:
+        chset = overlapping(self.assemblers)
+        if chset is None:
+            return []
+        crit = criteria_dicts(evaluate(chset.channels, chset.fs, t0=chset.t0))
+        stamp_ns = self.get_clock().now().nanoseconds
+        until = chset.t0 + chset.n_samples / chset.fs
+        self.pub.publish(criteria_to_msg(crit, stamp_ns, self.test_id, final, until))
+        return crit
+
+    def on_timer(self) -> None:
+        # Running reports re-evaluate the whole record so far; they are spaced so they take at
+        # most ~20 % of this process's time, and the streams keep up when the graph is unpaced.
+        now = time.monotonic()
+        if self.changed and now >= self._next_running:
+            self.changed = False
+            t = time.perf_counter()
+            self._evaluate(final=False)
+            self._next_running = now + 4.0 * (time.perf_counter() - t)
+        if (self.end_seen_at is not None
+                and time.monotonic() - self.end_seen_at > self.final_timeout):
+            missing = [c for c in self.channels if c not in self.assemblers
+                       or self.assemblers[c].next_index < self.end_index]
+            self.get_logger().warning(f"final report without complete channels: {missing}")
+            self._final()
+
+    def _finalise_if_complete(self) -> None:
+        if self.end_index is None:
+            return
+        if all(c in self.assemblers and self.assemblers[c].next_index >= self.end_index
+               for c in self.channels):
+            self._final()
+
+    def _final(self) -> None:
+        crit = self._evaluate(final=True)
+        self.final_report = crit
+        lost = sum(a.lost_samples for a in self.assemblers.values())
+        if self.report_path:
+            write_json(self.report_path, {"test_id": self.test_id, "criteria": crit,
+                                          "lost_samples": lost})
+        self.get_logger().info(f"final criteria of {self.test_id} ({lost} samples lost)")
+        self._reset()
+        if self.exit_when_done:
+            # the latched report needs its publisher alive until the subscribers have it
+            stop_soon(self, required={self.pub.topic_name: self.report_subscribers})
+
+
+def main(args: list[str] | None = None) -> int:
+    return run_node(EvaluatorNode, args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,154 @@
+"""CFC filter node: raw sample blocks (or frames) in, SAE J211-1 (or ISO 6487) filtered blocks
+(or frames, parameter ``transport``) out, live (msgs_py.streams).
+
+Each channel runs a fixed-lag streaming filter (rig_nodes.cfc.StreamingCfcFilter) whose output
+matches the offline forward-backward filter; the channels of a frame that share a CFC class and
+arrive aligned run as one stacked filter. The END event flushes the tails.
+"""
+from __future__ import annotations
+
+import numpy as np
+from rclpy.node import Node
+from rcl_interfaces.msg import ParameterDescriptor
+from rigtwin_interfaces.msg import TestEvent
+
+from msgs_py import topics
+from msgs_py.assembly import Gap
+from msgs_py.blocks import FILTER_TYPES, Block
+from msgs_py.catalogue import CATALOGUE, CFC_CLASSES, DROP_RIG_CHANNELS, check_channels
+from msgs_py.ros.messages import event_name
+from msgs_py.ros.runtime import LATCHED_QOS, GapReporter, run_node
+from msgs_py.ros.streams import StreamPublisher, subscribe_stream
+
+from rig_nodes.core.cfc import StreamingCfcFilter, warm_up
+
+
+def parse_channel_classes(items: list[str], default: int) -> dict[str, int]:
+    """'channel=CLASS' overrides on top of ``default`` for every catalogue channel."""
+    classes = {cid: default for cid in CATALOGUE}
+    for item in items:
+        cid, sep, value = item.partition("=")
+        if not sep or cid not in CATALOGUE:
+            raise ValueError(f"channel_cfc entry {item!r}: expected <catalogue channel>=<class>")
+        if not value.isdigit() or int(value) not in CFC_CLASSES:
+            raise ValueError(f"channel_cfc entry {item!r}: class must be one of {CFC_CLASSES}")
+        classes[cid] = int(value)
+    return classes
+
+
+class _Stream:
+    """One fixed-lag filter over one channel, or over a stack of channels of one CFC class that
+    arrive aligned (the scan of a frame): one filter state and one pair of sample indices."""
+
+    def __init__(self, blocks: list[Block], cfc: int, variant: str) -> None:
+        first = blocks[0]
+        self.channel_ids = [b.channel_id for b in blocks]
+        self.units = [b.unit for b in blocks]
+        self.sample_rate = first.sample_rate
+        self.cfc = cfc
+        self.filter_type = FILTER_TYPES[variant]
+        self.filter = StreamingCfcFilter(first.sample_rate, cfc, variant)
+        self.next_in = self.next_out = first.first_index
+        self.test_id = ""
+
+    def output(self, data: np.ndarray) -> list[Block]:
+        """Blocks of the filtered samples ``data`` (one row per channel) that follow on."""
+        rows = data.reshape(len(self.channel_ids), -1)
+        out = [Block(cid, unit, self.sample_rate, self.next_out, row, self.filter_type, self.cfc)
+               for cid, unit, row in zip(self.channel_ids, self.units, rows)]
+        self.next_out += rows.shape[1]
+        return out
+
+
+class CfcFilterNode(Node):
+    def __init__(self, **node_options) -> None:
+        super().__init__("cfc_filter", **node_options)
+        self.declare_parameter("cfc", 180, ParameterDescriptor(
+            description="default CFC class (60, 180, 600, 1000)"))
+        self.declare_parameter("variant", "sae", ParameterDescriptor(
+            description="sae (SAE J211-1 Appendix C) or iso (ISO 6487)"))
+        self.declare_parameter("channel_cfc", [""], ParameterDescriptor(
+            description="per-channel classes, e.g. ['head_az=1000', 'lumbar_fz=600']"))
+        self.declare_parameter("channels", list(DROP_RIG_CHANNELS), ParameterDescriptor(
+            description="catalogue channels to filter"))
+        self.declare_parameter("namespace", "", ParameterDescriptor(
+            description="topic namespace of the rig (e.g. 'ref' for a replayed bag)"))
+        self.declare_parameter("transport", "blocks", ParameterDescriptor(
+            description="output as blocks (a SampleBlock per channel) or frames (one "
+                        "SampleFrame per input message); either input is taken"))
+        default = self.get_parameter("cfc").value
+        if default not in CFC_CLASSES:
+            raise ValueError(f"parameter cfc: {default} is not one of {CFC_CLASSES}")
+        self.variant = self.get_parameter("variant").value
+        if self.variant not in ("sae", "iso"):
+            raise ValueError(f"parameter variant: {self.variant!r} is not 'sae' or 'iso'")
+        overrides = [s for s in self.get_parameter("channel_cfc").value if s]
+        self.classes = parse_channel_classes(overrides, default)
+        ns = self.get_parameter("namespace").value
+        channels = check_channels(self.get_parameter("channels").value, "parameter channels")
+        self.gaps = GapReporter(self)
+        # key: the channel ids a filter runs over (one, or a frame's aligned channels of a class)
+        self.streams: dict[tuple[str, ...], _Stream] = {}
+        self.out = StreamPublisher(self, "filtered", ns, channels,
+                                   self.get_parameter("transport").value)
+        self.subs = subscribe_stream(self, "raw", ns, channels, self.on_blocks)
+        self.create_subscription(TestEvent, topics.events_topic(ns), self.on_event, LATCHED_QOS)
+        self.end_index: int | None = None
+        warm_up()
+
+    def _aligned_groups(self, blocks: list[Block]) -> list[list[Block]]:
+        """The blocks grouped by CFC class, first index and length, in arrival order: each
+        group is filtered as one stack of channels (one compiled call instead of one each)."""
+        groups: dict[tuple[int, int, int], list[Block]] = {}
+        for block in blocks:
+            key = (self.classes[block.channel_id], block.first_index, block.data.size)
+            groups.setdefault(key, []).append(block)
+        return list(groups.values())
+
+    def on_blocks(self, blocks: list[Block], stamp_ns: int, test_id: str) -> None:
+        out: list[Block] = []
+        for group in self._aligned_groups(blocks):
+            key = tuple(b.channel_id for b in group)
+            stream = self.streams.get(key)
+            if stream is None:
+                stream = self.streams[key] = _Stream(group, self.classes[key[0]], self.variant)
+            stream.test_id = test_id
+            first = group[0].first_index
+            if first != stream.next_in:
+                # the filter state cannot bridge missing samples: report, and continue the stream
+                for cid in key:
+                    self.gaps.report(Gap(cid, stream.next_in, first), topics.raw_topic(cid))
+            stream.next_in = first + group[0].data.size
+            data = group[0].data if len(group) == 1 else np.stack([b.data for b in group])
+            out += stream.output(stream.filter.push(data))
+        self.out.publish(out, stamp_ns, test_id)
+        self._flush_complete(stamp_ns)
+
+    def on_event(self, msg: TestEvent) -> None:
+        # Events travel on their own topic, so END may overtake the last blocks: each stream
+        # is flushed once its input has reached END's sample index.
+        if event_name(msg) == "armed":
+            self.end_index = None
+        if event_name(msg) != "end":
+            return
+        self.end_index = msg.sample_index
+        self._flush_complete(msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec)
+
+    def _flush_complete(self, stamp_ns: int) -> None:
+        if self.end_index is None:
+            return
+        done = [key for key, s in self.streams.items() if s.next_in >= self.end_index]
+        if not done:
+            return
+        tails = [b for key in done for b in self.streams[key].output(self.streams[key].filter.flush())]
+        self.out.publish(tails, stamp_ns, self.streams[done[0]].test_id)
+        for key in done:
+            del self.streams[key]
+
+
+def main(args: list[str] | None = None) -> int:
+    return run_node(CfcFilterNode, args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

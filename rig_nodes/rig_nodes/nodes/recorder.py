@@ -1,0 +1,151 @@
+"""Recorder node: every rig topic into a rosbag2 MCAP bag (metadata version 9) with the message
+definitions embedded. Messages are taken serialised (CDR) and written as they came, so the
+recorder never deserialises a sample block. SIGINT / SIGTERM / the end of the test finalise
+the bag; until then it lives in a temporary folder beside its final path."""
+from __future__ import annotations
+
+import time
+
+from rclpy.node import Node
+from rcl_interfaces.msg import ParameterDescriptor
+from diagnostic_msgs.msg import DiagnosticArray
+from rigtwin_interfaces.msg import (ComparisonReport, CriteriaReport, SampleBlock, SampleFrame,
+                                    TestEvent)
+
+from msgs_py import interfaces, topics
+from msgs_py.assembly import Gap
+from msgs_py.bags import BagWriter
+from msgs_py.catalogue import DROP_RIG_CHANNELS
+from msgs_py.cdr import decode_blocks
+from msgs_py.ros.messages import event_name
+from msgs_py.ros.runtime import DIAGNOSTICS_QOS, LATCHED_QOS, STREAM_QOS, GapReporter, run_node
+
+
+class RecorderNode(Node):
+    QUIET_S = 0.3
+    GIVE_UP_S = 10.0
+    def __init__(self, **node_options) -> None:
+        super().__init__("recorder", **node_options)
+        p = self.declare_parameter
+        p("output", "", ParameterDescriptor(description="bag folder to create (required)"))
+        p("overwrite", False, ParameterDescriptor(description="replace an existing bag"))
+        p("namespaces", [""], ParameterDescriptor(description="rig namespaces to record"))
+        p("channels", list(DROP_RIG_CHANNELS), ParameterDescriptor(description="channels to record"))
+        p("stop_after_final", False, ParameterDescriptor(
+            description="finalise the bag after the final criteria report"))
+        p("wait_for_comparison", False, ParameterDescriptor(
+            description="with stop_after_final: also wait for the final comparison report"))
+        p("expect_stages", [""], ParameterDescriptor(
+            description="with stop_after_final: stages (raw, filtered) that must reach END in "
+                        "either transport before the bag closes, even if their publisher is "
+                        "not discovered yet"))
+        g = lambda name: self.get_parameter(name).value  # noqa: E731
+        output = g("output")
+        if not output:
+            raise ValueError("parameter output: the bag path is required")
+        self.bag = BagWriter(output, overwrite=bool(g("overwrite")))
+        self.gaps = GapReporter(self)
+        self.stop_after_final = bool(g("stop_after_final"))
+        self.need = {"criteria"} | ({"comparison"} if g("wait_for_comparison") else set())
+        self.seen_final: set[str] = set()
+        self.done = False
+        self._closed = False
+        self._finishing = False
+        self._last_write = time.monotonic()
+        # stream topic -> channel -> index one past its last recorded sample, to know when a
+        # test is whole
+        self.next_index: dict[str, dict[str, int]] = {}
+        self.end_index: int | None = None
+        self.channels = list(g("channels"))
+        stages = [topics.check_stage(s, "parameter expect_stages") for s in g("expect_stages") if s]
+        self.expected = [(ns, stage) for ns in g("namespaces") for stage in stages]
+        for ns in g("namespaces"):
+            for stage in topics.STAGES:
+                for cid in self.channels:
+                    self._record(topics.block_topic(stage, cid, ns), SampleBlock,
+                                 interfaces.SAMPLE_BLOCK, STREAM_QOS)
+                self._record(topics.frame_topic(stage, ns), SampleFrame, interfaces.SAMPLE_FRAME,
+                             STREAM_QOS)
+            self._record(topics.events_topic(ns), TestEvent, interfaces.TEST_EVENT, LATCHED_QOS)
+            self._record(topics.criteria_topic(ns), CriteriaReport, interfaces.CRITERIA_REPORT,
+                         LATCHED_QOS)
+            self._record(topics.comparison_topic(ns), ComparisonReport,
+                         interfaces.COMPARISON_REPORT, LATCHED_QOS)
+            self.create_subscription(TestEvent, topics.events_topic(ns), self._on_event,
+                                     LATCHED_QOS)
+            self.create_subscription(CriteriaReport, topics.criteria_topic(ns),
+                                     lambda m: self._on_report("criteria", m), LATCHED_QOS)
+            self.create_subscription(ComparisonReport, topics.comparison_topic(ns),
+                                     lambda m: self._on_report("comparison", m), LATCHED_QOS)
+        self._record(topics.DIAGNOSTICS, DiagnosticArray, interfaces.DIAGNOSTIC_ARRAY,
+                     DIAGNOSTICS_QOS)
+
+    def _record(self, topic: str, msg_cls, msgtype: str, qos) -> None:
+        samples = msgtype in (interfaces.SAMPLE_BLOCK, interfaces.SAMPLE_FRAME)
+        frame = msgtype == interfaces.SAMPLE_FRAME
+        if samples:
+            self.next_index[topic] = {}
+
+        def write(cdr: bytes) -> None:
+            if self._closed:
+                return
+            self.bag.write_cdr(topic, msgtype, time.time_ns(), cdr)
+            self._last_write = time.monotonic()
+            if samples:
+                reached = self.next_index[topic]
+                for block in decode_blocks(cdr, frame)[0]:
+                    expected = reached.get(block.channel_id)
+                    # samples missing from the recording (a block starting before the expected
+                    # index is a repeat or the next test, not a loss)
+                    if expected is not None and block.first_index > expected:
+                        self.gaps.report(Gap(block.channel_id, expected, block.first_index),
+                                         topic)
+                    reached[block.channel_id] = max(expected if expected is not None else -(2**62),
+                                                    block.first_index + block.data.size)
+        self.create_subscription(msg_cls, topic, write, qos, raw=True)
+
+    def _on_event(self, msg: TestEvent) -> None:
+        if event_name(msg) == "end":
+            self.end_index = int(msg.sample_index)
+
+    def _on_report(self, kind: str, msg) -> None:
+        if msg.final:
+            self.seen_final.add(kind)
+        if self.stop_after_final and self.need <= self.seen_final and not self._finishing:
+            self._finishing = True
+            self.create_timer(0.1, self._finish_when_quiet)
+
+    def _finish_when_quiet(self) -> None:
+        # The recorder may be the last in the graph to catch up: the final report can overtake
+        # blocks still on their way, and a publisher may match it late (the streams are
+        # latched, so its data still comes). The bag closes once every stream that has a
+        # publisher in the graph, and every expected stage, reached END, or, failing that,
+        # after GIVE_UP_S of silence.
+        quiet = time.monotonic() - self._last_write
+        live = [t for t in self.next_index if self.count_publishers(t) > 0]
+        whole = self.end_index is not None and all(map(self._reached_end, live)) and all(
+            self._reached_end(topics.frame_topic(stage, ns))
+            or all(self._reached_end(topics.block_topic(stage, c, ns)) for c in self.channels)
+            for ns, stage in self.expected)
+        if (whole and quiet > self.QUIET_S) or quiet > self.GIVE_UP_S:
+            if not whole:
+                self.get_logger().warning("closing the bag with streams short of the END event")
+            self.done = True
+
+    def _reached_end(self, topic: str) -> bool:
+        reached = self.next_index[topic]
+        return bool(reached) and min(reached.values()) >= self.end_index
+
+    def close(self) -> None:
+        if not self._closed:
+            self._closed = True
+            path = self.bag.close()
+            self.get_logger().info(f"bag written: {path} ({self.bag.messages} messages)")
+
+
+def main(args: list[str] | None = None) -> int:
+    return run_node(RecorderNode, args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
