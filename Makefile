@@ -2,7 +2,7 @@
 SHELL := /bin/bash
 RUN := source ./env.sh &&
 
-.PHONY: setup demo test bench clean
+.PHONY: setup demo lint test bench clean
 
 setup:
 	@bash scripts/bootstrap.sh
@@ -10,7 +10,10 @@ setup:
 demo: setup
 	@$(RUN) rigtwin demo
 
-test: setup
+lint: setup
+	@$(RUN) ruff check --quiet . && echo "lint: ruff clean"
+
+test: lint
 	@$(RUN) python -m pytest tests -q -p no:cacheprovider
 
 bench: setup

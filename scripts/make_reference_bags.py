@@ -9,8 +9,8 @@ import shutil
 from pathlib import Path
 
 from msgs_py.bags import write_channelset_bag
-from rig_nodes.nodes.inprocess import record_twin
 from rig_nodes.core.io.nbdl import load_nbdl
+from rig_nodes.nodes.inprocess import record_twin
 
 ROOT = Path(__file__).resolve().parents[1]
 NBDL = ROOT / "tests" / "data" / "nbdl_15g_frontal_sled"  # real data kept in the repository

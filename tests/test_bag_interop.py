@@ -15,8 +15,8 @@ from rosbags.highlevel import AnyReader
 from rosbags.typesys import Stores, get_typestore
 
 from msgs_py import topics
-from msgs_py.blocks import Block
 from msgs_py.bags import read_bag
+from msgs_py.blocks import Block
 from msgs_py.cdr import encode_sample_block, encode_sample_frame
 from msgs_py.ros.runtime import DIAGNOSTICS_QOS, STREAM_QOS
 from rig_nodes.nodes.evaluator import EvaluatorNode
@@ -79,8 +79,8 @@ def test_a_gap_is_reported_on_diagnostics(rclpy_context, tmp_path, transport, co
     spin_until(ctx, [node, probe], lambda: False, 0.3)  # nothing more comes
     if consumer == "recorder":
         node.close()
-    for node in (node, probe):
-        node.destroy_node()
+    for each in (node, probe):
+        each.destroy_node()
     assert len(seen) == expected
     assert {m.status[0].name for m in seen} == {f"/{consumer}"}
     gaps = {kv.value: {kv.key: kv.value for kv in m.status[0].values}

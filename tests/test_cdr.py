@@ -9,8 +9,13 @@ from rclpy.serialization import deserialize_message, serialize_message
 from rigtwin_interfaces.msg import SampleBlock, SampleFrame
 
 from msgs_py.blocks import Block
-from msgs_py.cdr import (CdrError, decode_sample_block, decode_sample_frame, encode_sample_block,
-                         encode_sample_frame)
+from msgs_py.cdr import (
+    CdrError,
+    decode_sample_block,
+    decode_sample_frame,
+    encode_sample_block,
+    encode_sample_frame,
+)
 from msgs_py.ros.messages import block_to_msg, stamp_msg
 
 STAMP = 1_797_136_322_172_802_824
@@ -79,7 +84,7 @@ def test_frame_codec_matches_rclpy(counts):
     decoded, stamp, test_id = decode_sample_frame(theirs)
     assert (stamp, test_id) == (STAMP, "test-id-2")
     assert len(decoded) == len(blocks)
-    for got, want in zip(decoded, blocks):
+    for got, want in zip(decoded, blocks, strict=True):
         assert (got.channel_id, got.unit, got.first_index, got.filter_type, got.cfc_class) == (
             want.channel_id, want.unit, want.first_index, want.filter_type, want.cfc_class)
         assert got.sample_rate == 12500.0

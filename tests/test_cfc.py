@@ -5,8 +5,14 @@ import numpy as np
 import pytest
 from scipy import optimize, signal
 
-from rig_nodes.core.cfc import (CFC_CLASSES, CfcInputError, StreamingCfcFilter, cfc_coefficients,
-                           cfc_filter, pad_samples)
+from rig_nodes.core.cfc import (
+    CFC_CLASSES,
+    CfcInputError,
+    StreamingCfcFilter,
+    cfc_coefficients,
+    cfc_filter,
+    pad_samples,
+)
 
 FS = 12500.0
 

@@ -11,8 +11,8 @@ import pytest
 
 from msgs_py.bags import read_bag
 from msgs_py.catalogue import CATALOGUE, DROP_RIG_CHANNELS
-from rig_nodes.core.cfc import cfc_filter
 from rig_nodes.cli.main import main
+from rig_nodes.core.cfc import cfc_filter
 from rig_nodes.core.io.csv_io import read_channel_csv
 
 

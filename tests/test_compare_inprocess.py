@@ -7,8 +7,8 @@ from pathlib import Path
 import pytest
 
 from msgs_py.bags import read_bag
-from rig_nodes.nodes.comparator import ComparatorNode
 from rig_nodes.core.compare.sets import compare_sets
+from rig_nodes.nodes.comparator import ComparatorNode
 from rig_nodes.nodes.filter import CfcFilterNode
 from rig_nodes.nodes.inprocess import params, spin_until
 from rig_nodes.nodes.player import PlayerNode

@@ -20,8 +20,8 @@ from PIL import Image
 from msgs_py.catalogue import CATALOGUE, G0
 from msgs_py.channelset import ChannelSet
 from rig_nodes.core.compare import compare_channel
-from rig_nodes.report.comparison_html import ReportError, display_scale, json_clean, write_comparison_report
 from rig_nodes.core.criteria import evaluate
+from rig_nodes.report.comparison_html import ReportError, display_scale, json_clean, write_comparison_report
 from rig_nodes.report.json_report import criteria_dicts
 
 FS = 12_500.0
@@ -183,7 +183,7 @@ def test_report_json_is_clean_and_carries_the_result(report):
     result = report["result"]
     assert payload["comparison"]["alignment"] == result["alignment"]
     assert [c["channel"] for c in payload["comparison"]["channels"]] == [c["channel"] for c in result["channels"]]
-    for written, given in zip(payload["comparison"]["channels"], result["channels"]):
+    for written, given in zip(payload["comparison"]["channels"], result["channels"], strict=True):
         assert written["iso18571"] == given["iso18571"]
         assert written["sprague_geers"] == given["sprague_geers"]
         assert written["wavelet"]["weighted_correlation"] == given["wavelet"]["weighted_correlation"]

@@ -12,9 +12,9 @@ from msgs_py.bags import read_bag
 from msgs_py.channelset import ChannelSet
 from rig_nodes.cli.main import main
 from rig_nodes.core.compare.sets import compare_sets
-from rig_nodes.core.io.recordings import load_recording
 from rig_nodes.core.io.csv_io import write_channel_csv
 from rig_nodes.core.io.isomme import read_isomme
+from rig_nodes.core.io.recordings import load_recording
 
 ROOT = Path(__file__).resolve().parents[1]
 BAGS = ROOT / "bags"

@@ -6,9 +6,22 @@ import pytest
 from scipy import integrate, optimize
 
 from msgs_py.catalogue import G0
-from rig_nodes.core.criteria import (DRI_OMEGA, DRI_ZETA, CriteriaInputError, Criterion, DropLimits,
-                                clip_3ms, clip_samples, count_peaks, dri, dri_response, evaluate,
-                                find_major_peaks, hic, peak)
+from rig_nodes.core.criteria import (
+    DRI_OMEGA,
+    DRI_ZETA,
+    CriteriaInputError,
+    Criterion,
+    DropLimits,
+    clip_3ms,
+    clip_samples,
+    count_peaks,
+    dri,
+    dri_response,
+    evaluate,
+    find_major_peaks,
+    hic,
+    peak,
+)
 
 FS = 12500.0
 OMEGA_D = DRI_OMEGA * math.sqrt(1 - DRI_ZETA ** 2)

@@ -8,9 +8,18 @@ import pytest
 
 from msgs_py.catalogue import CATALOGUE
 from msgs_py.channelset import ChannelSet
-from rig_nodes.core.io import (CsvFormatError, OutputError, OutputExistsError, atomic_directory,
-                          atomic_write_bytes, atomic_write_text, ensure_new_output,
-                          read_channel_csv, snap_sample_rate, write_channel_csv)
+from rig_nodes.core.io import (
+    CsvFormatError,
+    OutputError,
+    OutputExistsError,
+    atomic_directory,
+    atomic_write_bytes,
+    atomic_write_text,
+    ensure_new_output,
+    read_channel_csv,
+    snap_sample_rate,
+    write_channel_csv,
+)
 
 
 def _random_set(n=12500, fs=12500.0, t0=-0.01, names=("seat_pan_az", "lumbar_fz", "extra")):
@@ -192,9 +201,8 @@ def test_atomic_write_no_clobber(tmp_path):
 def test_missing_output_folder_is_a_one_line_error(tmp_path):
     with pytest.raises(OutputError, match="output folder does not exist"):
         atomic_write_text(tmp_path / "no" / "f.txt", "x")
-    with pytest.raises(OutputError, match="output folder does not exist"):
-        with atomic_directory(tmp_path / "no" / "d"):
-            pass
+    with pytest.raises(OutputError, match="output folder does not exist"), atomic_directory(tmp_path / "no" / "d"):
+        pass
 
 
 def test_ensure_new_output(tmp_path):
@@ -214,16 +222,14 @@ def test_atomic_directory_success_and_failure(tmp_path):
     assert os.listdir(tmp_path) == ["result"]
 
     # A failing run never touches what the user already had, and leaves no temp folder.
-    with pytest.raises(RuntimeError):
-        with atomic_directory(final, overwrite=True) as work:
-            (work / "b.txt").write_text("b")
-            raise RuntimeError("solver diverged")
+    with pytest.raises(RuntimeError), atomic_directory(final, overwrite=True) as work:
+        (work / "b.txt").write_text("b")
+        raise RuntimeError("solver diverged")
     assert sorted(os.listdir(final)) == ["a.txt"]
     assert os.listdir(tmp_path) == ["result"]
 
-    with pytest.raises(OutputExistsError):
-        with atomic_directory(final):
-            pass
+    with pytest.raises(OutputExistsError), atomic_directory(final):
+        pass
     with atomic_directory(final, overwrite=True) as work:
         (work / "c.txt").write_text("c")
     assert sorted(os.listdir(final)) == ["c.txt"]
@@ -232,10 +238,9 @@ def test_atomic_directory_success_and_failure(tmp_path):
 
 def test_atomic_directory_refuses_output_created_meanwhile(tmp_path):
     final = tmp_path / "result"
-    with pytest.raises(OutputExistsError):
-        with atomic_directory(final) as work:
-            (work / "x").write_text("x")
-            final.mkdir()
-            (final / "theirs").write_text("theirs")
+    with pytest.raises(OutputExistsError), atomic_directory(final) as work:
+        (work / "x").write_text("x")
+        final.mkdir()
+        (final / "theirs").write_text("theirs")
     assert os.listdir(final) == ["theirs"]
     assert os.listdir(tmp_path) == ["result"]

@@ -10,9 +10,17 @@ import pytest
 
 from msgs_py.catalogue import CATALOGUE, G0
 from msgs_py.channelset import ChannelSet
-from rig_nodes.core.io import (IsoMmeError, OutputExistsError, channel_origins_to_write_args,
-                          read_isomme, read_isomme_channel, to_channelset, to_channelsets,
-                          write_isomme)
+from rig_nodes.core.io import (
+    IsoMmeError,
+    OutputExistsError,
+    channel_origins_to_write_args,
+    read_isomme,
+    read_isomme_channel,
+    to_channelset,
+    to_channelsets,
+    write_isomme,
+)
+
 
 @pytest.fixture(scope="session")
 def isomme_folder(real_data) -> Path:

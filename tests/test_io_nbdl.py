@@ -10,6 +10,7 @@ import pytest
 from msgs_py.catalogue import G0
 from rig_nodes.core.io import NbdlFormatError, load_nbdl, read_nbdl_csv
 
+
 @pytest.fixture(scope="session")
 def nbdl_folder(real_data) -> Path:
     return real_data / "nbdl_15g_frontal_sled"

@@ -16,7 +16,6 @@ from scipy.signal import butter, sosfiltfilt
 from bench.iso18571_peer import peer_rating, peer_scores
 from rig_nodes.core.compare import iso18571, resample_to
 
-
 FS = 10_000.0
 TOLERANCE = 0.005
 

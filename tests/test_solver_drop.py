@@ -5,10 +5,10 @@ import math
 
 import numpy as np
 import pytest
-from msgs_py.catalogue import CATALOGUE, DROP_RIG_CHANNELS, G0
 
-from sim_nodes.solver import load_scenario, simulate
+from msgs_py.catalogue import CATALOGUE, DROP_RIG_CHANNELS, G0
 from rig_nodes.core.calibration import bottoming_miss, double_peak_miss
+from sim_nodes.solver import load_scenario, simulate
 from sim_nodes.solver.daq import acquire, sensor_models
 from sim_nodes.solver.model import LUMBAR, SHOULDER_BELT, integrate
 
@@ -63,8 +63,8 @@ def test_subfloor_energy_is_plateau_times_crush(nominal):
     columns = raw.model.crush[:4]
     dissipated = nominal.energy.dissipated["subfloor"][-1]
     sets = raw.plastic[-1, :4]
-    low = sum(c[2] * s for c, s in zip(columns, sets))  # static plateau x crush
-    high = sum(c[1] * c[4] * s + c[9] * s ** 2 for c, s in zip(columns, sets))  # peak, rate, rise
+    low = sum(c[2] * s for c, s in zip(columns, sets, strict=True))  # static plateau x crush
+    high = sum(c[1] * c[4] * s + c[9] * s ** 2 for c, s in zip(columns, sets, strict=True))  # peak, rate, rise
     assert low < dissipated < high
 
 

@@ -5,6 +5,7 @@ reader (rosbags' AnyReader, Foxglove, the mcap libraries) can decode them withou
 """
 from __future__ import annotations
 
+import contextlib
 import os
 import shutil
 import tempfile
@@ -77,13 +78,12 @@ class BagWriter:
         return self.path
 
     def abort(self) -> None:
-        try:
+        # the bag is being thrown away; its close state no longer matters
+        with contextlib.suppress(Exception):
             self._writer.close()
-        except Exception:  # the bag is being thrown away; its close state no longer matters
-            pass
         shutil.rmtree(self._tmp_root, ignore_errors=True)
 
-    def __enter__(self) -> "BagWriter":
+    def __enter__(self) -> BagWriter:
         return self
 
     def __exit__(self, exc_type, exc, tb) -> None:
@@ -172,7 +172,8 @@ def open_bag(path: str | os.PathLike) -> Iterator[AnyReader]:
     except BagError:
         raise
     except Exception as err:  # rosbags raises many types for damaged files; report one line
-        raise BagError(f"cannot read bag {path}: {str(err).splitlines()[0] if str(err) else type(err).__name__}") from None
+        reason = str(err).splitlines()[0] if str(err) else type(err).__name__
+        raise BagError(f"cannot read bag {path}: {reason}") from None
 
 
 def read_bag(path: str | os.PathLike, namespace: str = "") -> BagContents:

@@ -48,7 +48,7 @@ class ChannelSet:
         """Index of the first sample counted from the test's time zero."""
         return int(round(self.t0 * self.fs))
 
-    def subset(self, names: list[str]) -> "ChannelSet":
+    def subset(self, names: list[str]) -> ChannelSet:
         missing = [n for n in names if n not in self.channels]
         if missing:
             raise KeyError(f"unknown channel(s): {', '.join(missing)}")

@@ -8,8 +8,8 @@ from __future__ import annotations
 
 import time
 
-from rclpy.node import Node
 from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.node import Node
 from rigtwin_interfaces.msg import TestEvent
 
 from msgs_py import topics
@@ -17,7 +17,6 @@ from msgs_py.blocks import block_size_for, iter_blocks
 from msgs_py.ros.messages import event_to_msg
 from msgs_py.ros.runtime import LATCHED_QOS, run_node, stop_soon
 from msgs_py.ros.streams import StreamPublisher, stream_topics
-
 from sim_nodes.solver import load_scenario, simulate
 
 

@@ -23,6 +23,7 @@ from msgs_py.cdr import decode_blocks, encode_sample_block, encode_sample_frame
 from msgs_py.ros.runtime import STREAM_QOS
 from msgs_py.topics import check_transport
 
+
 def stream_topics(stage: str, namespace: str, channels: Iterable[str], transport: str) -> list[str]:
     """The topics a stage's channels travel on in ``transport``."""
     if check_transport(transport) == "frames":

@@ -21,13 +21,11 @@ import numpy as np
 from scipy.optimize import differential_evolution
 from scipy.signal import find_peaks
 
+from rig_nodes.core.drop_figures import PUBLISHED_DROP_TEST, drop_figures
 from sim_nodes.solver import elements as el
 from sim_nodes.solver.model import COLUMNS, CRUSH_ELEMENTS, LUMBAR, RawResult
 from sim_nodes.solver.scenario import Scenario, ScenarioError, load_scenario
 from sim_nodes.solver.simulate import SimResult, simulate
-
-from rig_nodes.core.drop_figures import PUBLISHED_DROP_TEST, drop_figures
-
 
 TARGETS = tuple(t for t in PUBLISHED_DROP_TEST if t.key != "lumbar_peak_count")
 EXPECTED_LUMBAR_PEAKS = next(t.low for t in PUBLISHED_DROP_TEST if t.key == "lumbar_peak_count")
@@ -76,7 +74,7 @@ CALIBRATED = (
 def overrides_for(x: np.ndarray, base: Scenario) -> list[str]:
     """``PATH=VALUE`` overrides of the parameter vector ``x`` (search coordinates)."""
     out = []
-    for value, parameter in zip(x, CALIBRATED):
+    for value, parameter in zip(x, CALIBRATED, strict=True):
         real = math.exp(value) if parameter.log else float(value)
         out.append(f"{parameter.path}={real!r}")
         if parameter.path == "cushion.prony.g_inf":

@@ -7,7 +7,6 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from msgs_py.channelset import ChannelSet
-
 from rig_nodes.core.criteria import find_major_peaks
 
 # The seat "starts stroking" once its potentiometer passes 2 mm: the absorber's elastic

@@ -6,19 +6,18 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
-from rclpy.node import Node
 from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.node import Node
 from rigtwin_interfaces.msg import ChannelScore, ComparisonReport, TestEvent
 
 from msgs_py import topics
 from msgs_py.assembly import ChannelAssembler, add_block, overlapping
+from msgs_py.blocks import Block
 from msgs_py.catalogue import DROP_RIG_CHANNELS
 from msgs_py.channelset import ChannelSet
-from msgs_py.blocks import Block
 from msgs_py.ros.messages import event_name, stamp_msg
 from msgs_py.ros.runtime import LATCHED_QOS, GapReporter, run_node, stop_soon
 from msgs_py.ros.streams import subscribe_stream
-
 from rig_nodes.core.compare.sets import SetComparison, channel_score_fields, compare_sets
 
 
@@ -175,8 +174,8 @@ class ComparatorNode(Node):
             stop_soon(self, required={self.pub.topic_name: self.report_subscribers})
 
     def _write_reports(self, comparison: SetComparison) -> None:
-        from rig_nodes.report.json_report import criteria_of
         from rig_nodes.report.comparison_html import write_comparison_report
+        from rig_nodes.report.json_report import criteria_of
 
         out = Path(self.report_dir)
         out.mkdir(parents=True, exist_ok=True)

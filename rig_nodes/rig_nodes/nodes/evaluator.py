@@ -4,18 +4,17 @@ from __future__ import annotations
 
 import time
 
-from rclpy.node import Node
 from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.node import Node
 from rigtwin_interfaces.msg import CriteriaReport, TestEvent
 
 from msgs_py import topics
 from msgs_py.assembly import ChannelAssembler, add_block, overlapping
-from msgs_py.catalogue import DROP_RIG_CHANNELS, check_channels
 from msgs_py.blocks import Block
+from msgs_py.catalogue import DROP_RIG_CHANNELS, check_channels
 from msgs_py.ros.messages import criteria_to_msg, event_name
 from msgs_py.ros.runtime import LATCHED_QOS, GapReporter, run_node, stop_soon
 from msgs_py.ros.streams import subscribe_stream
-
 from rig_nodes.core.criteria import evaluate
 from rig_nodes.report.json_report import criteria_dicts, write_json
 

@@ -8,8 +8,8 @@ arrive aligned run as one stacked filter. The END event flushes the tails.
 from __future__ import annotations
 
 import numpy as np
-from rclpy.node import Node
 from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.node import Node
 from rigtwin_interfaces.msg import TestEvent
 
 from msgs_py import topics
@@ -19,7 +19,6 @@ from msgs_py.catalogue import CATALOGUE, CFC_CLASSES, DROP_RIG_CHANNELS, check_c
 from msgs_py.ros.messages import event_name
 from msgs_py.ros.runtime import LATCHED_QOS, GapReporter, run_node
 from msgs_py.ros.streams import StreamPublisher, subscribe_stream
-
 from rig_nodes.core.cfc import StreamingCfcFilter, warm_up
 
 
@@ -55,7 +54,7 @@ class _Stream:
         """Blocks of the filtered samples ``data`` (one row per channel) that follow on."""
         rows = data.reshape(len(self.channel_ids), -1)
         out = [Block(cid, unit, self.sample_rate, self.next_out, row, self.filter_type, self.cfc)
-               for cid, unit, row in zip(self.channel_ids, self.units, rows)]
+               for cid, unit, row in zip(self.channel_ids, self.units, rows, strict=True)]
         self.next_out += rows.shape[1]
         return out
 

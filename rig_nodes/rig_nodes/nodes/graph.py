@@ -13,7 +13,6 @@ from pathlib import Path
 
 import yaml
 
-
 # the recorder takes each report topic twice (raw, for the bag; typed, to know the test ended):
 # a node that ends by itself first waits until its last report has reached both
 RECORDER_REPORT_SUBSCRIPTIONS = 2
@@ -78,11 +77,10 @@ class Graph:
         self.log_dir.mkdir(parents=True, exist_ok=True)
         params_file = self.log_dir / f"{name}.params.yaml"
         params_file.write_text(yaml.safe_dump({"/**": {"ros__parameters": params}}))
-        log = open(self.log_dir / f"{name}.log", "wb")
-        proc = subprocess.Popen([str(executable(package, exe)), "--ros-args", "--params-file",
-                                 str(params_file)], env=self.env(), stdout=log,
-                                stderr=subprocess.STDOUT, start_new_session=True)
-        log.close()
+        with open(self.log_dir / f"{name}.log", "wb") as log:  # the child keeps its own handle
+            proc = subprocess.Popen([str(executable(package, exe)), "--ros-args", "--params-file",
+                                     str(params_file)], env=self.env(), stdout=log,
+                                    stderr=subprocess.STDOUT, start_new_session=True)
         self.procs[name] = proc
         return proc
 

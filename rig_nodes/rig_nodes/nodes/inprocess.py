@@ -11,7 +11,6 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 
 from msgs_py.ros.runtime import make_executor
-
 from rig_nodes.nodes.graph import twin_parameters
 
 
@@ -39,11 +38,10 @@ def record_twin(bag: Path, overrides: list[str], *, seed: int = 0, noise: bool =
 
     Returns the evaluator's final criteria. Unpaced: the graph runs as fast as it can.
     """
-    from sim_nodes.simulator_node import SimulatorNode
-
     from rig_nodes.nodes.evaluator import EvaluatorNode
     from rig_nodes.nodes.filter import CfcFilterNode
     from rig_nodes.nodes.recorder import RecorderNode
+    from sim_nodes.simulator_node import SimulatorNode
 
     twin = twin_parameters(bag, transport=transport)
     context = rclpy.Context()

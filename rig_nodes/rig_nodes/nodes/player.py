@@ -6,8 +6,8 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
-from rclpy.node import Node
 from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.node import Node
 from rigtwin_interfaces.msg import SampleBlock, SampleFrame, TestEvent
 
 from msgs_py import interfaces, topics

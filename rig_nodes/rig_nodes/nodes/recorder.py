@@ -6,11 +6,10 @@ from __future__ import annotations
 
 import time
 
-from rclpy.node import Node
-from rcl_interfaces.msg import ParameterDescriptor
 from diagnostic_msgs.msg import DiagnosticArray
-from rigtwin_interfaces.msg import (ComparisonReport, CriteriaReport, SampleBlock, SampleFrame,
-                                    TestEvent)
+from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.node import Node
+from rigtwin_interfaces.msg import ComparisonReport, CriteriaReport, SampleBlock, SampleFrame, TestEvent
 
 from msgs_py import interfaces, topics
 from msgs_py.assembly import Gap

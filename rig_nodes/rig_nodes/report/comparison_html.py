@@ -44,8 +44,13 @@ from matplotlib.ticker import MaxNLocator
 
 from msgs_py.catalogue import CATALOGUE, G0
 from msgs_py.channelset import ChannelSet
-
-from rig_nodes.core.compare.wavelet import DEFAULT_WAVELET, default_level, level_bands_hz, level_names, mra_components
+from rig_nodes.core.compare.wavelet import (
+    DEFAULT_WAVELET,
+    default_level,
+    level_bands_hz,
+    level_names,
+    mra_components,
+)
 from rig_nodes.core.io.atomic import atomic_write_bytes, atomic_write_text
 
 __all__ = ["ReportError", "GRADE_COLOURS", "display_scale", "json_clean", "write_comparison_report"]
@@ -210,7 +215,7 @@ class _OverlayPlot:
         self.ref_line.set_ydata(ref * scale)
         self.test_line.set_ydata(tst * scale)
         peak = (entry.get("peak") or {}).get("abs") or {}
-        for marker, key, t_key in zip(self.markers, ("reference", "test"), ("t_reference", "t_test")):
+        for marker, key, t_key in zip(self.markers, ("reference", "test"), ("t_reference", "t_test"), strict=True):
             value, t_peak = peak.get(key), peak.get(t_key)
             if value is None or t_peak is None:
                 marker.set_data([], [])
@@ -244,7 +249,7 @@ class _WaveletPlot:
         nothing = np.zeros_like(t_ms)
         self.lines = []
         self.notes = []
-        for ax, lvl_name, band in zip(self.axes, self.names, level_bands_hz(fs, level)):
+        for ax, lvl_name, band in zip(self.axes, self.names, level_bands_hz(fs, level), strict=True):
             pair = (ax.plot(t_ms, nothing, color=REFERENCE_COLOUR, lw=0.9)[0],
                     ax.plot(t_ms, nothing, color=TEST_COLOUR, lw=0.8)[0])
             self.lines.append(pair)
@@ -270,7 +275,7 @@ class _WaveletPlot:
         comps_tst = mra_components(tst, wavelet, self.level) * scale
         by_name = {lvl.get("name"): lvl for lvl in levels}
         for ax, (line_ref, line_tst), note, lvl_name, comp_ref, comp_tst in zip(
-            self.axes, self.lines, self.notes, self.names, comps_ref, comps_tst
+            self.axes, self.lines, self.notes, self.names, comps_ref, comps_tst, strict=False
         ):
             scores = by_name.get(lvl_name, {})
             empty = bool(scores.get("empty", False))
@@ -316,7 +321,7 @@ class _LevelsPlot:
         levels = list(wav.get("levels") or [])
         rho = [lvl.get("correlation") for lvl in levels]
         peak = [lvl.get("peak_correlation") for lvl in levels]
-        for bar, share, lvl, r in zip(self.bars, self.shares, levels, rho):
+        for bar, share, lvl, r in zip(self.bars, self.shares, levels, rho, strict=True):
             empty = bool(lvl.get("empty"))
             bar.set_height(0.0 if r is None else r)
             bar.set_facecolor("#d9d9d9" if empty else "#4682b4")
@@ -348,7 +353,7 @@ def _iso_summary_png(rows: Sequence[tuple[str, float, str]]) -> bytes:
     y = np.arange(len(rows))[::-1]
     ax.barh(y, [r for _n, r, _g in rows], color=[GRADE_COLOURS.get(g, "#999999") for _n, _r, g in rows],
             edgecolor="#444444", lw=0.6)
-    for yi, (_name, r, grade) in zip(y, rows):
+    for yi, (_name, r, grade) in zip(y, rows, strict=True):
         ax.text(min(r, 1.0) + 0.01, yi, f"{r:.3f} {grade}", va="center", fontsize=7)
     for threshold, grade in _ISO_THRESHOLDS:
         ax.axvline(threshold, color=GRADE_COLOURS[grade], ls="--", lw=1.0)
@@ -487,7 +492,7 @@ def _peak_rows(entries: Sequence[Mapping[str, Any]], units: Mapping[str, tuple[f
         scale, unit = units[entry["channel"]]
         peak = (entry.get("peak") or {}).get("abs") or {}
 
-        def scaled(key: str) -> str:
+        def scaled(key: str, peak=peak, scale=scale) -> str:
             value = peak.get(key)
             return _num(value * scale, "g4") if value is not None else "—"
 

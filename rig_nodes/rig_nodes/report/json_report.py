@@ -7,7 +7,6 @@ from pathlib import Path
 from typing import Any
 
 from msgs_py.channelset import ChannelSet
-
 from rig_nodes.core.criteria import Criterion, evaluate
 from rig_nodes.core.io.atomic import atomic_write_text
 

@@ -7,12 +7,11 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.pyplot as plt
 
-from msgs_py.catalogue import G0  # noqa: E402
-from msgs_py.channelset import ChannelSet  # noqa: E402
-
-from rig_nodes.core.io.atomic import atomic_write_bytes  # noqa: E402
+from msgs_py.catalogue import G0
+from msgs_py.channelset import ChannelSet
+from rig_nodes.core.io.atomic import atomic_write_bytes
 
 PANELS = {
     "accelerations": (["carriage_az", "floor_az", "seat_pan_az", "pelvis_az", "chest_az",

@@ -24,7 +24,6 @@ import numpy as np
 from numba import njit
 
 from msgs_py.catalogue import G0
-
 from sim_nodes.solver import elements as el
 from sim_nodes.solver.scenario import Scenario
 

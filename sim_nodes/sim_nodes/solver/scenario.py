@@ -175,7 +175,7 @@ class Scenario:
         """Plain nested dict (lists for sequences), suitable for YAML/JSON."""
         return _thaw(self.params)
 
-    def with_overrides(self, overrides: Sequence[str]) -> "Scenario":
+    def with_overrides(self, overrides: Sequence[str]) -> Scenario:
         """A new scenario with ``PATH=VALUE`` overrides applied and revalidated."""
         return validate_scenario(apply_overrides(self.to_dict(), overrides))
 

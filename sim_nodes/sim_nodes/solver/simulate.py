@@ -8,14 +8,28 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+
 from msgs_py.catalogue import CATALOGUE, DROP_RIG_CHANNELS
 from msgs_py.channelset import ChannelSet
-
 from sim_nodes.solver.daq import acquire, sensor_models
 from sim_nodes.solver.energy import EnergyHistory, energy_history
-from sim_nodes.solver.model import (CARRIAGE, COLUMN_FL, COLUMN_FR, COLUMN_RL, COLUMN_RR, CRUSH_ELEMENTS,
-                    FLOOR, HEAD, LUMBAR, PAN, PELVIS, PITCH, SEAT_EA, TORSO, RawResult,
-                    integrate)
+from sim_nodes.solver.model import (
+    CARRIAGE,
+    COLUMN_FL,
+    COLUMN_FR,
+    COLUMN_RL,
+    COLUMN_RR,
+    FLOOR,
+    HEAD,
+    LUMBAR,
+    PAN,
+    PELVIS,
+    PITCH,
+    SEAT_EA,
+    TORSO,
+    RawResult,
+    integrate,
+)
 from sim_nodes.solver.scenario import Scenario
 
 

@@ -10,7 +10,6 @@ import time
 from pathlib import Path
 
 from msgs_py.topics import TRANSPORTS
-
 from rig_nodes.cli.text import format_comparison, format_criteria, format_figures
 
 NAME = "demo"
@@ -46,7 +45,6 @@ def run_demo(out: Path, paced: bool = True, timeout: float = 120.0,
              reference: Path | None = None, transport: str = "blocks") -> int:
     from msgs_py.bags import read_bag
     from msgs_py.catalogue import DROP_RIG_CHANNELS
-
     from rig_nodes.core.drop_figures import drop_figures
     from rig_nodes.core.io.atomic import atomic_directory
     from rig_nodes.nodes.graph import RECORDER_REPORT_SUBSCRIPTIONS, Graph, twin_parameters

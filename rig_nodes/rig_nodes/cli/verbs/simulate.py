@@ -7,7 +7,6 @@ from pathlib import Path
 
 from msgs_py.blocks import FILTER_CFC_SAE
 from msgs_py.channelset import ChannelSet
-
 from rig_nodes.cli.text import format_criteria
 
 NAME = "simulate"
@@ -25,11 +24,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from sim_nodes.solver import load_scenario, simulate
-
     from rig_nodes.core.cfc import filter_channelset
     from rig_nodes.core.io.atomic import atomic_directory
     from rig_nodes.report.json_report import criteria_of, write_json
+    from sim_nodes.solver import load_scenario, simulate
 
     overrides = list(args.overrides) + (["daq.enabled=true"] if args.noise else [])
     scenario = load_scenario(args.scenario, overrides)

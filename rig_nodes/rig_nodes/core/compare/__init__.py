@@ -6,7 +6,14 @@ common grid and threshold-based alignment.  :func:`compare_channel` runs them al
 """
 
 from rig_nodes.core.compare.channel import ChannelComparison, align_by_threshold, compare_channel, crop_to_lag
-from rig_nodes.core.compare.iso18571 import ISO_FS, Iso18571Result, banded_dtw_path, iso18571, iso18571_resampled, iso_grade
+from rig_nodes.core.compare.iso18571 import (
+    ISO_FS,
+    Iso18571Result,
+    banded_dtw_path,
+    iso18571,
+    iso18571_resampled,
+    iso_grade,
+)
 from rig_nodes.core.compare.peaks import peak_compare
 from rig_nodes.core.compare.resample import ComparisonError, common_grid, resample_to
 from rig_nodes.core.compare.sprague_geers import ErrorMeasures, russell, sprague_geers

@@ -8,7 +8,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from msgs_py.channelset import ChannelSet
-
 from rig_nodes.core.compare import ComparisonError, align_by_threshold, common_grid, compare_channel
 
 # channels that see the impact first and cleanest: the threshold alignment is measured on these

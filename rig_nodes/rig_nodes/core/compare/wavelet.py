@@ -265,7 +265,8 @@ def wavelet_compare(
     if level < 1:
         raise ComparisonError(f"decomposition level must be >= 1, got {level}")
     if not 0.0 <= empty_share < 1.0 / (level + 1):
-        raise ComparisonError(f"empty_share must be in [0, {1.0 / (level + 1):.3g}) for level {level}, got {empty_share}")
+        raise ComparisonError(f"empty_share must be in [0, {1.0 / (level + 1):.3g}) for level {level}, "
+                              f"got {empty_share}")
     if not np.isfinite(max_lag_s) or max_lag_s < 0.0:
         raise ComparisonError(f"max_lag_s must be finite and >= 0, got {max_lag_s}")
     packet_level = level if packet_level is None else int(packet_level)
@@ -284,7 +285,7 @@ def wavelet_compare(
 
     levels = []
     for name, band, a, b, s_ref, s_tst in zip(
-        level_names(level), level_bands_hz(fs, level), comps_ref, comps_tst, share_ref, share_tst
+        level_names(level), level_bands_hz(fs, level), comps_ref, comps_tst, share_ref, share_tst, strict=False
     ):
         rho0, defined = _level_correlation(a, b, scale_ref, scale_tst)
         peak, lag = _correlation_function_peak(a, b, max_lag) if defined else (rho0, 0)

@@ -1,11 +1,33 @@
 """File I/O cores of rigtwin: channel CSV, ISO-MME (ISO/TS 13499), NBDL data, atomic output."""
-from rig_nodes.core.io.atomic import (OutputError, OutputExistsError, atomic_directory, atomic_write_bytes,
-                     atomic_write_text, ensure_new_output)
-from rig_nodes.core.io.csv_io import (CsvFormatError, format_channel_csv, read_channel_csv, snap_sample_rate,
-                     write_channel_csv)
-from rig_nodes.core.io.isomme import (ChannelOrigin, IsoMmeChannel, IsoMmeError, IsoMmeTest,
-                     channel_origins_to_write_args, default_catalogue_codes, read_isomme,
-                     read_isomme_channel, si_unit, to_channelset, to_channelsets, write_isomme)
+from rig_nodes.core.io.atomic import (
+                     OutputError,
+                     OutputExistsError,
+                     atomic_directory,
+                     atomic_write_bytes,
+                     atomic_write_text,
+                     ensure_new_output,
+)
+from rig_nodes.core.io.csv_io import (
+                     CsvFormatError,
+                     format_channel_csv,
+                     read_channel_csv,
+                     snap_sample_rate,
+                     write_channel_csv,
+)
+from rig_nodes.core.io.isomme import (
+                     ChannelOrigin,
+                     IsoMmeChannel,
+                     IsoMmeError,
+                     IsoMmeTest,
+                     channel_origins_to_write_args,
+                     default_catalogue_codes,
+                     read_isomme,
+                     read_isomme_channel,
+                     si_unit,
+                     to_channelset,
+                     to_channelsets,
+                     write_isomme,
+)
 from rig_nodes.core.io.nbdl import NbdlFormatError, load_nbdl, read_nbdl_csv
 
 __all__ = [

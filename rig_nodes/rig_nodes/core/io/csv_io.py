@@ -27,7 +27,6 @@ import numpy as np
 
 from msgs_py.catalogue import CATALOGUE
 from msgs_py.channelset import ChannelSet
-
 from rig_nodes.core.io.atomic import atomic_write_text, ensure_new_output
 from rig_nodes.core.io.inputs import read_input_bytes
 
@@ -83,7 +82,7 @@ def _locate_parse_error(path: Path, lines: list[str], columns: list[str]) -> Csv
         if len(fields) != len(columns):
             return CsvFormatError(f"{path}: line {lineno}: expected {len(columns)} fields, "
                                   f"got {len(fields)}")
-        for column, field in zip(columns, fields):
+        for column, field in zip(columns, fields, strict=True):
             try:
                 float(field)
             except ValueError:

@@ -33,10 +33,9 @@ import numpy as np
 
 from msgs_py.catalogue import CATALOGUE, G0
 from msgs_py.channelset import ChannelSet
-
 from rig_nodes.core.io.atomic import atomic_directory
-from rig_nodes.core.io.inputs import read_input_bytes
 from rig_nodes.core.io.csv_io import snap_sample_rate
+from rig_nodes.core.io.inputs import read_input_bytes
 
 NOVALUE = "NOVALUE"
 NAME_WIDTH = 28  # value starts in column 29 (after the ':')
@@ -431,9 +430,9 @@ def _channel_names(test: IsoMmeTest, catalogue_codes: Mapping[str, str]) -> list
             if candidate is not None and candidate not in taken:
                 names[i] = candidate
                 taken.add(candidate)
-    result = [n if n is not None else c.code for n, c in zip(names, test.channels)]
+    result = [n if n is not None else c.code for n, c in zip(names, test.channels, strict=True)]
     seen: set[str] = set()
-    for channel, name in zip(test.channels, result):
+    for channel, name in zip(test.channels, result, strict=True):
         if name in seen:
             raise IsoMmeError(f"test {test.name}: two channel files give channel {name!r} "
                               f"(code {channel.code})")
@@ -462,7 +461,7 @@ def to_channelsets(test: IsoMmeTest, catalogue_codes: Mapping[str, str] | None =
     groups: dict[tuple[float, float, int], dict[str, np.ndarray]] = {}
     units: dict[tuple[float, float, int], dict[str, str]] = {}
     origins: dict[str, ChannelOrigin] = {}
-    for name, channel in zip(names, test.channels):
+    for name, channel in zip(names, test.channels, strict=True):
         unit, scale = channel.unit, 1.0
         if si:
             unit, scale = si_unit(channel.unit)

@@ -34,7 +34,6 @@ import numpy as np
 
 from msgs_py.catalogue import G0
 from msgs_py.channelset import ChannelSet
-
 from rig_nodes.core.io.csv_io import fit_uniform_time_base
 
 

@@ -9,7 +9,6 @@ from pathlib import Path
 from msgs_py.bags import BagContents, BagError, read_bag, write_channelset_bag
 from msgs_py.blocks import FILTER_NONE
 from msgs_py.channelset import ChannelSet
-
 from rig_nodes.core.io.atomic import atomic_directory
 from rig_nodes.core.io.csv_io import read_channel_csv, write_channel_csv
 from rig_nodes.core.io.isomme import read_isomme, to_channelsets, write_isomme
