@@ -105,9 +105,8 @@ def test_player_replays_a_frames_bag_as_recorded(rclpy_context, ros_domain, tmp_
         output=str(tmp_path / "again"), namespaces=["ref"]))
 
     def replayed_to_the_end() -> bool:  # both frame streams recorded up to the END event
-        reached = [again.next_index[f"/ref/rig/frames/{stage}"] for stage in ("raw", "filtered")]
-        return (player.finished and again.end_index is not None
-                and all(r and min(r.values()) >= again.end_index for r in reached))
+        return player.finished and all(again.progress[("ref", stage)].complete
+                                       for stage in ("raw", "filtered"))
 
     assert spin_until(rclpy_context, [player, again], replayed_to_the_end, 30)
     again.close()

@@ -20,7 +20,7 @@ from rosbags.highlevel import AnyReader
 from rosbags.rosbag2 import StoragePlugin, Writer
 
 from msgs_py import interfaces, topics
-from msgs_py.assembly import ChannelAssembler, Gap, add_block, overlapping
+from msgs_py.assembly import Gap, StreamAssembly
 from msgs_py.blocks import EVENT_NAMES, Block
 from msgs_py.cdr import decode_blocks
 from msgs_py.channelset import ChannelSet
@@ -179,7 +179,7 @@ def open_bag(path: str | os.PathLike) -> Iterator[AnyReader]:
 def read_bag(path: str | os.PathLike, namespace: str = "") -> BagContents:
     """Read a rigtwin bag (folder with metadata.yaml, or one .mcap file) under ``namespace``."""
     path = Path(path)
-    assemblers: dict[str, dict[str, ChannelAssembler]] = {"raw": {}, "filtered": {}}
+    stages = {"raw": StreamAssembly(), "filtered": StreamAssembly()}
     out = BagContents()
     prefix = "/" + namespace.strip("/") if namespace.strip("/") else ""
     with open_bag(path) as reader:
@@ -195,10 +195,7 @@ def read_bag(path: str | os.PathLike, namespace: str = "") -> BagContents:
                     continue
                 # the sample messages are read with the nodes' own CDR codec
                 blocks, _, _ = decode_blocks(raw, conn.msgtype == interfaces.SAMPLE_FRAME)
-                for block in blocks:
-                    gap = add_block(assemblers[stage], block)
-                    if gap is not None:
-                        out.gaps.append(gap)
+                out.gaps += stages[stage].add_blocks(blocks)
                 continue
             msg = reader.deserialize(raw, conn.msgtype)
             if conn.msgtype == interfaces.TEST_EVENT:
@@ -208,8 +205,8 @@ def read_bag(path: str | os.PathLike, namespace: str = "") -> BagContents:
                 out.criteria = [criterion_dict(c) for c in msg.criteria]
                 out.criteria_final = bool(msg.final)
                 out.test_id = out.test_id or msg.test_id
-    out.raw = _to_channelset(assemblers["raw"], path)
-    out.filtered = _to_channelset(assemblers["filtered"], path)
+    out.raw = _to_channelset(stages["raw"], path)
+    out.filtered = _to_channelset(stages["filtered"], path)
     return out
 
 
@@ -221,12 +218,12 @@ def criterion_dict(c: Any) -> dict:
             "time_s": None if np.isnan(c.time_of_peak) else float(c.time_of_peak)}
 
 
-def _to_channelset(assemblers: dict[str, ChannelAssembler], path: Path) -> ChannelSet | None:
+def _to_channelset(stage: StreamAssembly, path: Path) -> ChannelSet | None:
     try:
-        chset = overlapping(assemblers)
+        chset = stage.overlapping()
     except ValueError as err:
         raise BagError(f"bag {path}: {err} within one stage") from None
-    if assemblers and chset is None:
+    if stage.next_index and chset is None:
         raise BagError(f"bag {path}: channels do not overlap in time")
     return chset
 

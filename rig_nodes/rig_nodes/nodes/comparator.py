@@ -11,7 +11,7 @@ from rclpy.node import Node
 from rigtwin_interfaces.msg import ChannelScore, ComparisonReport, TestEvent
 
 from msgs_py import topics
-from msgs_py.assembly import ChannelAssembler, add_block, overlapping
+from msgs_py.assembly import StreamAssembly
 from msgs_py.blocks import Block
 from msgs_py.catalogue import DROP_RIG_CHANNELS
 from msgs_py.channelset import ChannelSet
@@ -21,24 +21,16 @@ from msgs_py.ros.streams import subscribe_stream
 from rig_nodes.core.compare.sets import SetComparison, channel_score_fields, compare_sets
 
 
-class _Side:
+class _Side(StreamAssembly):
     """One side (live or reference) of the comparison: its streams and its events."""
 
-    def __init__(self) -> None:
-        self.assemblers: dict[str, ChannelAssembler] = {}
+    def reset(self) -> None:
+        super().reset()
         self.events: dict[str, float] = {}
-        self.end_index: int | None = None
-        self.test_id = ""
         self.last_block_at: float | None = None
 
-    def complete(self, channels: list[str]) -> bool:
-        return self.end_index is not None and all(
-            c in self.assemblers and self.assemblers[c].next_index >= self.end_index
-            for c in channels)
-
-    def channelset(self, channels: list[str]) -> ChannelSet | None:
-        return overlapping({c: self.assemblers[c] for c in channels if c in self.assemblers},
-                           min_samples=16)
+    def channelset(self) -> ChannelSet | None:
+        return self.overlapping(self.channels, min_samples=16)
 
 
 class ComparatorNode(Node):
@@ -70,7 +62,7 @@ class ComparatorNode(Node):
         self.exit_when_done = bool(g("exit_when_done"))
         self.report_subscribers = int(g("report_subscribers"))
         self.gaps = GapReporter(self)
-        self.sides = {"test": _Side(), "reference": _Side()}
+        self.sides = {"test": _Side(self.channels), "reference": _Side(self.channels)}
         self.pub = self.create_publisher(ComparisonReport, topics.comparison_topic(g("namespace")),
                                          LATCHED_QOS)
         for side, ns in (("test", g("namespace")), ("reference", g("reference_namespace"))):
@@ -87,10 +79,8 @@ class ComparatorNode(Node):
 
     def on_blocks(self, side: str, blocks: list[Block], test_id: str) -> None:
         s = self.sides[side]
-        for block in blocks:
-            gap = add_block(s.assemblers, block)
-            if gap is not None:
-                self.gaps.report(gap, f"{side}/{block.channel_id}")
+        for gap in s.add_blocks(blocks):
+            self.gaps.report(gap, f"{side}/{gap.channel_id}")
         s.test_id = test_id
         s.last_block_at = time.monotonic()
         self.changed = True
@@ -102,14 +92,14 @@ class ComparatorNode(Node):
         s.events[name] = msg.test_time
         s.test_id = msg.test_id
         if name == "end":
-            s.end_index = int(msg.sample_index)
+            s.end(msg.sample_index)
             if all(x.end_index is not None for x in self.sides.values()):
                 self.both_ended_at = time.monotonic()
         self._final_if_complete()
 
     def _compare(self) -> SetComparison | None:
-        ref = self.sides["reference"].channelset(self.channels)
-        test = self.sides["test"].channelset(self.channels)
+        ref = self.sides["reference"].channelset()
+        test = self.sides["test"].channelset()
         if ref is None or test is None:
             return None
         by_events = all("impact" in s.events for s in self.sides.values())
@@ -155,7 +145,7 @@ class ComparatorNode(Node):
             self._final()
 
     def _final_if_complete(self) -> None:
-        if self.final_result is None and all(s.complete(self.channels) for s in self.sides.values()):
+        if self.final_result is None and all(s.complete for s in self.sides.values()):
             self._final()
 
     def _final(self) -> None:

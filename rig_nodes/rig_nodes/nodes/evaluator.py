@@ -9,7 +9,7 @@ from rclpy.node import Node
 from rigtwin_interfaces.msg import CriteriaReport, TestEvent
 
 from msgs_py import topics
-from msgs_py.assembly import ChannelAssembler, add_block, overlapping
+from msgs_py.assembly import StreamAssembly
 from msgs_py.blocks import Block
 from msgs_py.catalogue import DROP_RIG_CHANNELS, check_channels
 from msgs_py.ros.messages import criteria_to_msg, event_name
@@ -51,40 +51,36 @@ class EvaluatorNode(Node):
         self.done = False
 
     def _reset(self) -> None:
-        self.assemblers: dict[str, ChannelAssembler] = {}
-        self.test_id = ""
-        self.end_index: int | None = None
+        self.stream = StreamAssembly(self.channels)
         self.end_seen_at: float | None = None
         self.changed = False
         self._next_running = 0.0
 
     def on_blocks(self, blocks: list[Block], _stamp_ns: int, test_id: str) -> None:
-        for block in blocks:
-            gap = add_block(self.assemblers, block)
-            if gap is not None:
-                self.gaps.report(gap, block.channel_id)
-        self.test_id = test_id
+        for gap in self.stream.add_blocks(blocks):
+            self.gaps.report(gap, gap.channel_id)
+        self.stream.test_id = test_id
         self.changed = True
         self._finalise_if_complete()
 
     def on_event(self, msg: TestEvent) -> None:
         name = event_name(msg)
-        if name == "armed" and self.end_index is not None:
+        if name == "armed" and self.stream.end_index is not None:
             self._reset()
         if name == "end":
-            self.end_index = int(msg.sample_index)
+            self.stream.end(msg.sample_index)
             self.end_seen_at = time.monotonic()
-            self.test_id = msg.test_id
+            self.stream.test_id = msg.test_id
             self._finalise_if_complete()
 
     def _evaluate(self, final: bool) -> list[dict]:
-        chset = overlapping(self.assemblers)
+        chset = self.stream.overlapping()
         if chset is None:
             return []
         crit = criteria_dicts(evaluate(chset.channels, chset.fs, t0=chset.t0))
         stamp_ns = self.get_clock().now().nanoseconds
         until = chset.t0 + chset.n_samples / chset.fs
-        self.pub.publish(criteria_to_msg(crit, stamp_ns, self.test_id, final, until))
+        self.pub.publish(criteria_to_msg(crit, stamp_ns, self.stream.test_id, final, until))
         return crit
 
     def on_timer(self) -> None:
@@ -98,26 +94,21 @@ class EvaluatorNode(Node):
             self._next_running = now + 4.0 * (time.perf_counter() - t)
         if (self.end_seen_at is not None
                 and time.monotonic() - self.end_seen_at > self.final_timeout):
-            missing = [c for c in self.channels if c not in self.assemblers
-                       or self.assemblers[c].next_index < self.end_index]
-            self.get_logger().warning(f"final report without complete channels: {missing}")
+            self.get_logger().warning(
+                f"final report without complete channels: {self.stream.short_of_end()}")
             self._final()
 
     def _finalise_if_complete(self) -> None:
-        if self.end_index is None:
-            return
-        if all(c in self.assemblers and self.assemblers[c].next_index >= self.end_index
-               for c in self.channels):
+        if self.stream.complete:
             self._final()
 
     def _final(self) -> None:
         crit = self._evaluate(final=True)
         self.final_report = crit
-        lost = sum(a.lost_samples for a in self.assemblers.values())
+        lost, test_id = self.stream.lost_samples, self.stream.test_id
         if self.report_path:
-            write_json(self.report_path, {"test_id": self.test_id, "criteria": crit,
-                                          "lost_samples": lost})
-        self.get_logger().info(f"final criteria of {self.test_id} ({lost} samples lost)")
+            write_json(self.report_path, {"test_id": test_id, "criteria": crit, "lost_samples": lost})
+        self.get_logger().info(f"final criteria of {test_id} ({lost} samples lost)")
         self._reset()
         if self.exit_when_done:
             # the latched report needs its publisher alive until the subscribers have it

@@ -13,8 +13,8 @@ from rclpy.node import Node
 from rigtwin_interfaces.msg import TestEvent
 
 from msgs_py import topics
-from msgs_py.assembly import Gap
-from msgs_py.blocks import FILTER_TYPES, Block
+from msgs_py.assembly import StreamProgress
+from msgs_py.blocks import FILTER_TYPES, FILTER_VARIANTS, Block
 from msgs_py.catalogue import CATALOGUE, CFC_CLASSES, DROP_RIG_CHANNELS, check_channels
 from msgs_py.ros.messages import event_name
 from msgs_py.ros.runtime import LATCHED_QOS, GapReporter, run_node
@@ -47,7 +47,7 @@ class _Stream:
         self.cfc = cfc
         self.filter_type = FILTER_TYPES[variant]
         self.filter = StreamingCfcFilter(first.sample_rate, cfc, variant)
-        self.next_in = self.next_out = first.first_index
+        self.next_out = first.first_index
         self.test_id = ""
 
     def output(self, data: np.ndarray) -> list[Block]:
@@ -79,8 +79,8 @@ class CfcFilterNode(Node):
         if default not in CFC_CLASSES:
             raise ValueError(f"parameter cfc: {default} is not one of {CFC_CLASSES}")
         self.variant = self.get_parameter("variant").value
-        if self.variant not in ("sae", "iso"):
-            raise ValueError(f"parameter variant: {self.variant!r} is not 'sae' or 'iso'")
+        if self.variant not in FILTER_VARIANTS:
+            raise ValueError(f"parameter variant: {self.variant!r} is not one of {', '.join(FILTER_VARIANTS)}")
         overrides = [s for s in self.get_parameter("channel_cfc").value if s]
         self.classes = parse_channel_classes(overrides, default)
         ns = self.get_parameter("namespace").value
@@ -92,7 +92,7 @@ class CfcFilterNode(Node):
                                    self.get_parameter("transport").value)
         self.subs = subscribe_stream(self, "raw", ns, channels, self.on_blocks)
         self.create_subscription(TestEvent, topics.events_topic(ns), self.on_event, LATCHED_QOS)
-        self.end_index: int | None = None
+        self.progress = StreamProgress(channels)
         warm_up()
 
     def _aligned_groups(self, blocks: list[Block]) -> list[list[Block]]:
@@ -112,12 +112,11 @@ class CfcFilterNode(Node):
             if stream is None:
                 stream = self.streams[key] = _Stream(group, self.classes[key[0]], self.variant)
             stream.test_id = test_id
-            first = group[0].first_index
-            if first != stream.next_in:
-                # the filter state cannot bridge missing samples: report, and continue the stream
-                for cid in key:
-                    self.gaps.report(Gap(cid, stream.next_in, first), topics.raw_topic(cid))
-            stream.next_in = first + group[0].data.size
+            # the filter state cannot bridge missing samples: report, and continue the stream
+            for cid in key:
+                gap = self.progress.advance(cid, group[0].first_index, group[0].data.size)
+                if gap is not None:
+                    self.gaps.report(gap, topics.raw_topic(cid))
             data = group[0].data if len(group) == 1 else np.stack([b.data for b in group])
             out += stream.output(stream.filter.push(data))
         self.out.publish(out, stamp_ns, test_id)
@@ -127,16 +126,14 @@ class CfcFilterNode(Node):
         # Events travel on their own topic, so END may overtake the last blocks: each stream
         # is flushed once its input has reached END's sample index.
         if event_name(msg) == "armed":
-            self.end_index = None
+            self.progress.reset()
         if event_name(msg) != "end":
             return
-        self.end_index = msg.sample_index
+        self.progress.end(msg.sample_index)
         self._flush_complete(msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec)
 
     def _flush_complete(self, stamp_ns: int) -> None:
-        if self.end_index is None:
-            return
-        done = [key for key, s in self.streams.items() if s.next_in >= self.end_index]
+        done = [key for key in self.streams if all(map(self.progress.reached_end, key))]
         if not done:
             return
         tails = [b for key in done for b in self.streams[key].output(self.streams[key].filter.flush())]

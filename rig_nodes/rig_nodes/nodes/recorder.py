@@ -12,7 +12,7 @@ from rclpy.node import Node
 from rigtwin_interfaces.msg import ComparisonReport, CriteriaReport, SampleBlock, SampleFrame, TestEvent
 
 from msgs_py import interfaces, topics
-from msgs_py.assembly import Gap
+from msgs_py.assembly import StreamProgress
 from msgs_py.bags import BagWriter
 from msgs_py.catalogue import DROP_RIG_CHANNELS
 from msgs_py.cdr import decode_blocks
@@ -51,27 +51,31 @@ class RecorderNode(Node):
         self._closed = False
         self._finishing = False
         self._last_write = time.monotonic()
-        # stream topic -> channel -> index one past its last recorded sample, to know when a
-        # test is whole
-        self.next_index: dict[str, dict[str, int]] = {}
-        self.end_index: int | None = None
         self.channels = list(g("channels"))
         stages = [topics.check_stage(s, "parameter expect_stages") for s in g("expect_stages") if s]
+        # (namespace, stage) -> the progress of its streams, in either transport, to know when
+        # a test is whole; the expected stages must deliver every recorded channel
+        self.progress: dict[tuple[str, str], StreamProgress] = {}
+        self.stage_topics: dict[tuple[str, str], list[str]] = {}
         self.expected = [(ns, stage) for ns in g("namespaces") for stage in stages]
         for ns in g("namespaces"):
             for stage in topics.STAGES:
+                key = (ns, stage)
+                self.progress[key] = StreamProgress(self.channels if key in self.expected else ())
+                self.stage_topics[key] = [topics.frame_topic(stage, ns)] + [
+                    topics.block_topic(stage, cid, ns) for cid in self.channels]
                 for cid in self.channels:
                     self._record(topics.block_topic(stage, cid, ns), SampleBlock,
-                                 interfaces.SAMPLE_BLOCK, STREAM_QOS)
+                                 interfaces.SAMPLE_BLOCK, STREAM_QOS, self.progress[key])
                 self._record(topics.frame_topic(stage, ns), SampleFrame, interfaces.SAMPLE_FRAME,
-                             STREAM_QOS)
+                             STREAM_QOS, self.progress[key])
             self._record(topics.events_topic(ns), TestEvent, interfaces.TEST_EVENT, LATCHED_QOS)
             self._record(topics.criteria_topic(ns), CriteriaReport, interfaces.CRITERIA_REPORT,
                          LATCHED_QOS)
             self._record(topics.comparison_topic(ns), ComparisonReport,
                          interfaces.COMPARISON_REPORT, LATCHED_QOS)
-            self.create_subscription(TestEvent, topics.events_topic(ns), self._on_event,
-                                     LATCHED_QOS)
+            self.create_subscription(TestEvent, topics.events_topic(ns),
+                                     lambda m, ns=ns: self._on_event(ns, m), LATCHED_QOS)
             self.create_subscription(CriteriaReport, topics.criteria_topic(ns),
                                      lambda m: self._on_report("criteria", m), LATCHED_QOS)
             self.create_subscription(ComparisonReport, topics.comparison_topic(ns),
@@ -79,33 +83,29 @@ class RecorderNode(Node):
         self._record(topics.DIAGNOSTICS, DiagnosticArray, interfaces.DIAGNOSTIC_ARRAY,
                      DIAGNOSTICS_QOS)
 
-    def _record(self, topic: str, msg_cls, msgtype: str, qos) -> None:
-        samples = msgtype in (interfaces.SAMPLE_BLOCK, interfaces.SAMPLE_FRAME)
+    def _record(self, topic: str, msg_cls, msgtype: str, qos,
+                progress: StreamProgress | None = None) -> None:
         frame = msgtype == interfaces.SAMPLE_FRAME
-        if samples:
-            self.next_index[topic] = {}
 
         def write(cdr: bytes) -> None:
             if self._closed:
                 return
             self.bag.write_cdr(topic, msgtype, time.time_ns(), cdr)
             self._last_write = time.monotonic()
-            if samples:
-                reached = self.next_index[topic]
+            if progress is not None:
                 for block in decode_blocks(cdr, frame)[0]:
-                    expected = reached.get(block.channel_id)
+                    gap = progress.advance(block.channel_id, block.first_index, block.data.size)
                     # samples missing from the recording (a block starting before the expected
                     # index is a repeat or the next test, not a loss)
-                    if expected is not None and block.first_index > expected:
-                        self.gaps.report(Gap(block.channel_id, expected, block.first_index),
-                                         topic)
-                    reached[block.channel_id] = max(expected if expected is not None else -(2**62),
-                                                    block.first_index + block.data.size)
+                    if gap is not None and gap.missing > 0:
+                        self.gaps.report(gap, topic)
         self.create_subscription(msg_cls, topic, write, qos, raw=True)
 
-    def _on_event(self, msg: TestEvent) -> None:
+    def _on_event(self, namespace: str, msg: TestEvent) -> None:
         if event_name(msg) == "end":
-            self.end_index = int(msg.sample_index)
+            for (ns, _stage), progress in self.progress.items():
+                if ns == namespace:
+                    progress.end(msg.sample_index)
 
     def _on_report(self, kind: str, msg) -> None:
         if msg.final:
@@ -121,19 +121,14 @@ class RecorderNode(Node):
         # publisher in the graph, and every expected stage, reached END, or, failing that,
         # after GIVE_UP_S of silence.
         quiet = time.monotonic() - self._last_write
-        live = [t for t in self.next_index if self.count_publishers(t) > 0]
-        whole = self.end_index is not None and all(map(self._reached_end, live)) and all(
-            self._reached_end(topics.frame_topic(stage, ns))
-            or all(self._reached_end(topics.block_topic(stage, c, ns)) for c in self.channels)
-            for ns, stage in self.expected)
+        live = [key for key, names in self.stage_topics.items()
+                if key in self.expected or any(self.count_publishers(t) > 0 for t in names)]
+        ended = any(p.end_index is not None for p in self.progress.values())
+        whole = ended and all(self.progress[key].complete for key in live)
         if (whole and quiet > self.QUIET_S) or quiet > self.GIVE_UP_S:
             if not whole:
                 self.get_logger().warning("closing the bag with streams short of the END event")
             self.done = True
-
-    def _reached_end(self, topic: str) -> bool:
-        reached = self.next_index[topic]
-        return bool(reached) and min(reached.values()) >= self.end_index
 
     def close(self) -> None:
         if not self._closed:
