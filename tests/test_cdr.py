@@ -16,7 +16,8 @@ from msgs_py.cdr import (
     encode_sample_block,
     encode_sample_frame,
 )
-from msgs_py.ros.messages import block_to_msg, stamp_msg
+from msgs_py.messages import sample_block, stamp
+from msgs_py.ros.messages import live
 
 STAMP = 1_797_136_322_172_802_824
 
@@ -28,7 +29,7 @@ def test_codec_matches_rclpy(n, channel):
     block = Block(channel, "m/s^2" if n % 2 else "N", 12500.0, -625 + n, rng.normal(size=n),
                   1, 180)
     ours = encode_sample_block(block, STAMP, "test-id-1")
-    theirs = serialize_message(block_to_msg(block, STAMP, "test-id-1"))
+    theirs = serialize_message(sample_block(live, block, STAMP, "test-id-1"))
     assert len(theirs) - 8 <= len(ours) <= len(theirs)
     msg = deserialize_message(ours, SampleBlock)
     assert (msg.channel_id, msg.unit, msg.test_id) == (channel, block.unit, "test-id-1")
@@ -53,7 +54,7 @@ def test_truncated_block_is_rejected():
 def _frame_msg(blocks, stamp_ns, test_id):
     """The same frame built field by field through rclpy's message class."""
     msg = SampleFrame()
-    msg.header.stamp = stamp_msg(stamp_ns)
+    msg.header.stamp = stamp(live, stamp_ns)
     msg.header.frame_id = "rig"
     msg.test_id = test_id
     msg.sample_rate = float(blocks[0].sample_rate) if blocks else 0.0
@@ -111,7 +112,7 @@ def test_empty_sequences_decode_from_rclpy(test_id, counts):
     assert got_id == test_id and [b.data.tolist() for b in decoded] == [
         b.data.tolist() for b in blocks]
     block = Block("x", "N", 1.0, 0, np.empty(0))
-    decoded_block, _, _ = decode_sample_block(serialize_message(block_to_msg(block, 0, test_id)))
+    decoded_block, _, _ = decode_sample_block(serialize_message(sample_block(live, block, 0, test_id)))
     assert decoded_block.data.size == 0 and decoded_block.channel_id == "x"
     assert deserialize_message(encode_sample_frame(blocks, 0, test_id),
                                SampleFrame).test_id == test_id

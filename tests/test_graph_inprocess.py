@@ -130,7 +130,8 @@ def test_recorder_waits_for_an_expected_stage_whose_publisher_comes_late(rclpy_c
 
     from msgs_py.blocks import Block
     from msgs_py.cdr import encode_sample_frame
-    from msgs_py.ros.messages import event_to_msg
+    from msgs_py.messages import test_event
+    from msgs_py.ros.messages import live
     from msgs_py.ros.runtime import LATCHED_QOS, STREAM_QOS
 
     ctx = rclpy_context
@@ -147,7 +148,7 @@ def test_recorder_waits_for_an_expected_stage_whose_publisher_comes_late(rclpy_c
     events = probe.create_publisher(TestEvent, topics.events_topic(), LATCHED_QOS)
     report = probe.create_publisher(CriteriaReport, topics.criteria_topic(), LATCHED_QOS)
     raw.publish(frame(0))
-    events.publish(event_to_msg("end", 0, "late", "none", 250 / 12500.0, 12500.0))
+    events.publish(test_event(live, "end", 0, "late", "none", 250 / 12500.0, 12500.0))
     report.publish(CriteriaReport(test_id="late", final=True))
     # the raw stage is whole and the report final; the filtered stage has not even a publisher
     assert not spin_until(ctx, [recorder, probe], lambda: recorder.done, 1.5)

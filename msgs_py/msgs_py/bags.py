@@ -15,13 +15,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 from rosbags.highlevel import AnyReader
 from rosbags.rosbag2 import StoragePlugin, Writer
 
-from msgs_py import interfaces, topics
+from msgs_py import interfaces, messages, topics
 from msgs_py.assembly import Gap, StreamAssembly
-from msgs_py.blocks import EVENT_NAMES, Block
 from msgs_py.cdr import decode_blocks
 from msgs_py.channelset import ChannelSet
 
@@ -66,6 +64,10 @@ class BagWriter:
         """A key of metadata.yaml's custom_data (e.g. provenance of an imported file)."""
         self._writer.set_custom_data(key, value)
 
+    def make(self, typename: str, **fields: Any):
+        """``make`` for :mod:`msgs_py.messages`: a message of this bag's typestore."""
+        return self.store.types[typename](**fields)
+
     def write(self, topic: str, msgtype: str, stamp_ns: int, msg: Any) -> None:
         self.write_cdr(topic, msgtype, stamp_ns, self.store.serialize_cdr(msg, msgtype))
 
@@ -91,47 +93,6 @@ class BagWriter:
             self.close()
         else:
             self.abort()
-
-
-# -- rosbags message construction (offline twins of the live rclpy messages) -------------------
-
-def _stamp(store, stamp_ns: int):
-    return store.types["builtin_interfaces/msg/Time"](sec=int(stamp_ns // 1_000_000_000),
-                                                      nanosec=int(stamp_ns % 1_000_000_000))
-
-
-def _header(store, stamp_ns: int, frame_id: str = "rig"):
-    return store.types["std_msgs/msg/Header"](stamp=_stamp(store, stamp_ns), frame_id=frame_id)
-
-
-def block_message(store, block: Block, stamp_ns: int, test_id: str):
-    return store.types[interfaces.SAMPLE_BLOCK](
-        header=_header(store, stamp_ns), test_id=test_id, channel_id=block.channel_id,
-        unit=block.unit, sample_rate=float(block.sample_rate),
-        first_sample_index=int(block.first_index), filter_type=int(block.filter_type),
-        cfc_class=int(block.cfc_class), data=np.ascontiguousarray(block.data, dtype=np.float64))
-
-
-def event_message(store, event: str, stamp_ns: int, test_id: str, scenario: str,
-                  test_time: float, sample_rate: float):
-    return store.types[interfaces.TEST_EVENT](
-        header=_header(store, stamp_ns), event=EVENT_NAMES.index(event), test_id=test_id,
-        scenario=scenario, test_time=float(test_time),
-        sample_index=int(round(test_time * sample_rate)), sample_rate=float(sample_rate))
-
-
-def criteria_message(store, criteria: list[dict], stamp_ns: int, test_id: str, final: bool,
-                     evaluated_until: float):
-    crit_t = store.types[f"{interfaces.PACKAGE}/msg/Criterion"]
-    items = [crit_t(name=c["name"], value=float(c["value"]), unit=c["unit"],
-                    has_limit=c["limit"] is not None,
-                    limit=float(c["limit"]) if c["limit"] is not None else 0.0,
-                    passed=bool(c["pass"]) if c["pass"] is not None else True,
-                    time_of_peak=float(c["time_s"]) if c["time_s"] is not None else float("nan"))
-             for c in criteria]
-    return store.types[interfaces.CRITERIA_REPORT](
-        header=_header(store, stamp_ns), test_id=test_id, final=final,
-        evaluated_until=float(evaluated_until), criteria=items)
 
 
 # -- reading ------------------------------------------------------------------------------------
@@ -199,23 +160,15 @@ def read_bag(path: str | os.PathLike, namespace: str = "") -> BagContents:
                 continue
             msg = reader.deserialize(raw, conn.msgtype)
             if conn.msgtype == interfaces.TEST_EVENT:
-                out.events[EVENT_NAMES[msg.event]] = float(msg.test_time)
+                out.events[messages.event_name(msg)] = float(msg.test_time)
                 out.test_id, out.scenario = msg.test_id, msg.scenario
             elif conn.msgtype == interfaces.CRITERIA_REPORT and (msg.final or not out.criteria_final):
-                out.criteria = [criterion_dict(c) for c in msg.criteria]
+                out.criteria = [messages.criterion_from_message(c) for c in msg.criteria]
                 out.criteria_final = bool(msg.final)
                 out.test_id = out.test_id or msg.test_id
     out.raw = _to_channelset(stages["raw"], path)
     out.filtered = _to_channelset(stages["filtered"], path)
     return out
-
-
-def criterion_dict(c: Any) -> dict:
-    """A Criterion message (live or rosbags) as the JSON dict of the command line."""
-    return {"name": c.name, "value": float(c.value), "unit": c.unit,
-            "limit": float(c.limit) if c.has_limit else None,
-            "pass": bool(c.passed) if c.has_limit else None,
-            "time_s": None if np.isnan(c.time_of_peak) else float(c.time_of_peak)}
 
 
 def _to_channelset(stage: StreamAssembly, path: Path) -> ChannelSet | None:
@@ -246,7 +199,6 @@ def write_channelset_bag(path: str | os.PathLike, chset: ChannelSet, *, test_id:
     with BagWriter(path, overwrite=overwrite) as bag:
         for key, value in (custom_data or {}).items():
             bag.set_custom_data(key, value)
-        store = bag.store
         block_size = block_size_for(chset.fs, block_period_s)
         events = events or {}
 
@@ -256,7 +208,7 @@ def write_channelset_bag(path: str | os.PathLike, chset: ChannelSet, *, test_id:
         for name in ("armed", "release", "impact"):
             if name in events:
                 bag.write(topics.events_topic(), interfaces.TEST_EVENT, stamp(events[name]),
-                          event_message(store, name, stamp(events[name]), test_id, scenario,
+                          messages.test_event(bag.make, name, stamp(events[name]), test_id, scenario,
                                         events[name], chset.fs))
         stages = [(chset, topic_of, filter_type if filtered is None else 0,
                    cfc_class if filtered is None else 0)]
@@ -267,13 +219,13 @@ def write_channelset_bag(path: str | os.PathLike, chset: ChannelSet, *, test_id:
                 t_ns = stamp(first_index / data.fs)
                 for block in blocks:
                     bag.write(topic_fn(block.channel_id), interfaces.SAMPLE_BLOCK, t_ns,
-                              block_message(store, block, t_ns, test_id))
+                              messages.sample_block(bag.make, block, t_ns, test_id))
         t_end = chset.t0 + chset.n_samples / chset.fs
         if "end" in events:
             bag.write(topics.events_topic(), interfaces.TEST_EVENT, stamp(t_end),
-                      event_message(store, "end", stamp(t_end), test_id, scenario, events["end"],
+                      messages.test_event(bag.make, "end", stamp(t_end), test_id, scenario, events["end"],
                                     chset.fs))
         if criteria is not None:
             bag.write(topics.criteria_topic(), interfaces.CRITERIA_REPORT, stamp(t_end),
-                      criteria_message(store, criteria, stamp(t_end), test_id, True, t_end))
+                      messages.criteria_report(bag.make, criteria, stamp(t_end), test_id, True, t_end))
     return Path(path)

@@ -14,7 +14,8 @@ from rigtwin_interfaces.msg import TestEvent
 
 from msgs_py import topics
 from msgs_py.blocks import block_size_for, iter_blocks
-from msgs_py.ros.messages import event_to_msg
+from msgs_py.messages import test_event
+from msgs_py.ros.messages import live
 from msgs_py.ros.runtime import LATCHED_QOS, run_node, stop_soon
 from msgs_py.ros.streams import StreamPublisher, stream_topics
 from sim_nodes.solver import load_scenario, simulate
@@ -97,7 +98,7 @@ class SimulatorNode(Node):
 
     def _event(self, name: str, test_time: float) -> None:
         stamp_ns = self._stamp0_ns + int(round((test_time - self.result.channels.t0) * 1e9))
-        self.event_pub.publish(event_to_msg(name, stamp_ns, self.test_id, self.scenario.name,
+        self.event_pub.publish(test_event(live, name, stamp_ns, self.test_id, self.scenario.name,
                                             test_time, self.result.channels.fs))
 
     def _tick(self) -> None:

@@ -8,14 +8,15 @@ from pathlib import Path
 
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.node import Node
-from rigtwin_interfaces.msg import ChannelScore, ComparisonReport, TestEvent
+from rigtwin_interfaces.msg import ComparisonReport, TestEvent
 
 from msgs_py import topics
 from msgs_py.assembly import StreamAssembly
 from msgs_py.blocks import Block
 from msgs_py.catalogue import DROP_RIG_CHANNELS
 from msgs_py.channelset import ChannelSet
-from msgs_py.ros.messages import event_name, stamp_msg
+from msgs_py.messages import comparison_report, event_name
+from msgs_py.ros.messages import live
 from msgs_py.ros.runtime import LATCHED_QOS, GapReporter, run_node, stop_soon
 from msgs_py.ros.streams import subscribe_stream
 from rig_nodes.core.compare.sets import SetComparison, channel_score_fields, compare_sets
@@ -110,21 +111,12 @@ class ComparatorNode(Node):
             return None
 
     def _publish(self, comparison: SetComparison, final: bool) -> None:
-        msg = ComparisonReport()
-        msg.header.stamp = stamp_msg(self.get_clock().now().nanoseconds)
-        msg.header.frame_id = "rig"
-        msg.test_id = self.sides["test"].test_id
-        msg.reference_id = self.sides["reference"].test_id
-        msg.final = final
         res = comparison.result
-        msg.evaluated_until = res["t0_s"] + res["n_samples"] / res["fs_hz"]
-        for entry in res["channels"]:
-            score = ChannelScore()
-            score.lag = res["alignment"]["lag_s"]
-            for key, value in channel_score_fields(entry).items():
-                setattr(score, key, value)
-            msg.channels.append(score)
-        self.pub.publish(msg)
+        lag = res["alignment"]["lag_s"]
+        scores = [{**channel_score_fields(entry), "lag": lag} for entry in res["channels"]]
+        self.pub.publish(comparison_report(
+            live, scores, self.get_clock().now().nanoseconds, self.sides["test"].test_id,
+            self.sides["reference"].test_id, final, res["t0_s"] + res["n_samples"] / res["fs_hz"]))
 
     def on_timer(self) -> None:
         if self.final_result is not None:

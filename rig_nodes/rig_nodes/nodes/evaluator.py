@@ -12,7 +12,8 @@ from msgs_py import topics
 from msgs_py.assembly import StreamAssembly
 from msgs_py.blocks import Block
 from msgs_py.catalogue import DROP_RIG_CHANNELS, check_channels
-from msgs_py.ros.messages import criteria_to_msg, event_name
+from msgs_py.messages import criteria_report, event_name
+from msgs_py.ros.messages import live
 from msgs_py.ros.runtime import LATCHED_QOS, GapReporter, run_node, stop_soon
 from msgs_py.ros.streams import subscribe_stream
 from rig_nodes.core.criteria import evaluate
@@ -80,7 +81,7 @@ class EvaluatorNode(Node):
         crit = criteria_dicts(evaluate(chset.channels, chset.fs, t0=chset.t0))
         stamp_ns = self.get_clock().now().nanoseconds
         until = chset.t0 + chset.n_samples / chset.fs
-        self.pub.publish(criteria_to_msg(crit, stamp_ns, self.stream.test_id, final, until))
+        self.pub.publish(criteria_report(live, crit, stamp_ns, self.stream.test_id, final, until))
         return crit
 
     def on_timer(self) -> None:

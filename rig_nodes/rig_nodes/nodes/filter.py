@@ -16,7 +16,7 @@ from msgs_py import topics
 from msgs_py.assembly import StreamProgress
 from msgs_py.blocks import FILTER_TYPES, FILTER_VARIANTS, Block
 from msgs_py.catalogue import CATALOGUE, CFC_CLASSES, DROP_RIG_CHANNELS, check_channels
-from msgs_py.ros.messages import event_name
+from msgs_py.messages import event_name
 from msgs_py.ros.runtime import LATCHED_QOS, GapReporter, run_node
 from msgs_py.ros.streams import StreamPublisher, subscribe_stream
 from rig_nodes.core.cfc import StreamingCfcFilter, warm_up

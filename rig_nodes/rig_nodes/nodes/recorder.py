@@ -16,7 +16,7 @@ from msgs_py.assembly import StreamProgress
 from msgs_py.bags import BagWriter
 from msgs_py.catalogue import DROP_RIG_CHANNELS
 from msgs_py.cdr import decode_blocks
-from msgs_py.ros.messages import event_name
+from msgs_py.messages import event_name
 from msgs_py.ros.runtime import DIAGNOSTICS_QOS, LATCHED_QOS, STREAM_QOS, GapReporter, run_node
 
 

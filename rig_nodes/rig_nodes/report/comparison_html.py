@@ -44,6 +44,7 @@ from matplotlib.ticker import MaxNLocator
 
 from msgs_py.catalogue import CATALOGUE, G0
 from msgs_py.channelset import ChannelSet
+from rig_nodes.core.compare.iso18571 import GRADE_LIMITS, GRADES
 from rig_nodes.core.compare.wavelet import (
     DEFAULT_WAVELET,
     default_level,
@@ -59,8 +60,7 @@ DPI = 100
 REFERENCE_COLOUR = "#222222"
 TEST_COLOUR = "#d62728"
 #: Fill colours of the ISO/TS 18571 grades, shared by the PNG summary and the HTML tables.
-GRADE_COLOURS = {"excellent": "#1a9850", "good": "#91cf60", "fair": "#fdae61", "poor": "#d73027"}
-_ISO_THRESHOLDS = ((0.58, "fair"), (0.8, "good"), (0.94, "excellent"))
+GRADE_COLOURS = dict(zip(GRADES, ("#1a9850", "#91cf60", "#fdae61", "#d73027"), strict=True))
 _UNSAFE_FILENAME = re.compile(r"[^A-Za-z0-9_.-]")
 # Rounding of the time grid check: t0 values from different files agree to far better than this.
 _T0_TOLERANCE_SAMPLES = 1e-6
@@ -355,12 +355,13 @@ def _iso_summary_png(rows: Sequence[tuple[str, float, str]]) -> bytes:
             edgecolor="#444444", lw=0.6)
     for yi, (_name, r, grade) in zip(y, rows, strict=True):
         ax.text(min(r, 1.0) + 0.01, yi, f"{r:.3f} {grade}", va="center", fontsize=7)
-    for threshold, grade in _ISO_THRESHOLDS:
+    for grade, threshold in GRADE_LIMITS:
         ax.axvline(threshold, color=GRADE_COLOURS[grade], ls="--", lw=1.0)
     ax.set_yticks(y, [n for n, _r, _g in rows], fontsize=8)
     ax.set_xlim(0.0, 1.15)
     ax.set_ylim(-0.6, len(rows) - 0.4)
-    ax.set_xlabel("ISO/TS 18571 rating R (grade limits 0.58 / 0.80 / 0.94)")
+    limits = " / ".join(f"{limit:.2f}" for _grade, limit in reversed(GRADE_LIMITS))
+    ax.set_xlabel(f"ISO/TS 18571 rating R (grade limits {limits})")
     ax.set_title("ISO/TS 18571 overall rating per channel", fontsize=10)
     ax.grid(axis="x", alpha=0.3)
     return _png(fig)
@@ -368,6 +369,10 @@ def _iso_summary_png(rows: Sequence[tuple[str, float, str]]) -> bytes:
 
 # ----------------------------------------------------------------------------- HTML
 
+# grade cells in the grade's colour (white text on the two dark ones)
+_GRADE_CSS = "".join(
+    f"td.grade-{grade}{{background:{colour}{';color:#fff' if grade in ('excellent', 'poor') else ''}}}"
+    for grade, colour in GRADE_COLOURS.items())
 _CSS = """
 body{font-family:-apple-system,"Segoe UI",Helvetica,Arial,sans-serif;margin:24px;color:#222;max-width:1100px}
 h1{font-size:1.5em;margin-bottom:.2em}h2{font-size:1.2em;border-bottom:1px solid #ccc;margin-top:1.6em}
@@ -375,8 +380,6 @@ h3{font-size:1.05em;margin-top:1.4em}
 table{border-collapse:collapse;margin:.6em 0;font-size:.86em}
 th,td{border:1px solid #bbb;padding:3px 8px;text-align:right}
 th{background:#eee}td.name,th.name{text-align:left}
-td.grade-excellent{background:#1a9850;color:#fff}td.grade-good{background:#91cf60}
-td.grade-fair{background:#fdae61}td.grade-poor{background:#d73027;color:#fff}
 td.pass{background:#d9f0d3}td.fail{background:#f4a3a3}
 tr.empty td{color:#888}
 .meta{color:#555;font-size:.9em}
@@ -717,7 +720,7 @@ def write_comparison_report(
     ]
     document = (
         "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
-        f"<title>{_esc(title)}</title><style>{_CSS}</style><script>{_SCRIPT}</script></head>"
+        f"<title>{_esc(title)}</title><style>{_CSS}{_GRADE_CSS}</style><script>{_SCRIPT}</script></head>"
         f"<body>{''.join(body)}</body></html>\n"
     )
     html_path = out_dir / "report.html"

@@ -111,15 +111,14 @@ class Iso18571Result:
         }
 
 
+# ISO/TS 18571 grades: the grade of R is the first whose lower limit R exceeds, else "poor".
+GRADE_LIMITS: tuple[tuple[str, float], ...] = (("excellent", 0.94), ("good", 0.80), ("fair", 0.58))
+GRADES: tuple[str, ...] = (*(grade for grade, _ in GRADE_LIMITS), "poor")
+
+
 def iso_grade(rating: float) -> str:
     """ISO/TS 18571 grade of an overall rating R."""
-    if rating > 0.94:
-        return "excellent"
-    if rating > 0.8:
-        return "good"
-    if rating > 0.58:
-        return "fair"
-    return "poor"
+    return next((grade for grade, limit in GRADE_LIMITS if rating > limit), "poor")
 
 
 def lagged_pearson(x: np.ndarray, y: np.ndarray, max_lag: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

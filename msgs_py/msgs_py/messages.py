@@ -1,0 +1,99 @@
+"""One builder per rigtwin message type, for live rclpy messages and rosbags messages alike.
+
+Each builder takes ``make(typename, **fields)``, the constructor of the message types at hand:
+:func:`msgs_py.ros.messages.live` for rclpy, :meth:`msgs_py.bags.BagWriter.make` for a bag's
+rosbags typestore. The fields of each message are spelled here and nowhere else.
+"""
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping, Sequence
+from typing import Any
+
+import numpy as np
+
+from msgs_py import interfaces
+from msgs_py.blocks import EVENT_NAMES, Block
+
+Make = Callable[..., Any]
+
+TIME = "builtin_interfaces/msg/Time"
+HEADER = "std_msgs/msg/Header"
+CRITERION = f"{interfaces.PACKAGE}/msg/Criterion"
+CHANNEL_SCORE = f"{interfaces.PACKAGE}/msg/ChannelScore"
+# The float fields of a ChannelScore, NaN where a comparison is undefined
+SCORE_FLOATS = ("lag", "iso_r", "iso_z", "iso_ep", "iso_em", "iso_es", "sprague_geers_m",
+                "sprague_geers_p", "sprague_geers_c", "russell_m", "russell_p", "russell_c",
+                "wavelet_score", "whole_correlation", "reference_peak", "test_peak")
+
+
+def stamp(make: Make, stamp_ns: int):
+    return make(TIME, sec=int(stamp_ns // 1_000_000_000), nanosec=int(stamp_ns % 1_000_000_000))
+
+
+def header(make: Make, stamp_ns: int, frame_id: str = "rig"):
+    return make(HEADER, stamp=stamp(make, stamp_ns), frame_id=frame_id)
+
+
+def sample_block(make: Make, block: Block, stamp_ns: int, test_id: str):
+    return make(interfaces.SAMPLE_BLOCK, header=header(make, stamp_ns), test_id=test_id,
+                channel_id=block.channel_id, unit=block.unit, sample_rate=float(block.sample_rate),
+                first_sample_index=int(block.first_index), filter_type=int(block.filter_type),
+                cfc_class=int(block.cfc_class),
+                data=np.ascontiguousarray(block.data, dtype=np.float64))
+
+
+def test_event(make: Make, event: str, stamp_ns: int, test_id: str, scenario: str,
+               test_time: float, sample_rate: float):
+    """A TestEvent; its sample index is the test time on the sample grid."""
+    return make(interfaces.TEST_EVENT, header=header(make, stamp_ns),
+                event=EVENT_NAMES.index(event), test_id=test_id, scenario=scenario,
+                test_time=float(test_time), sample_index=int(round(test_time * sample_rate)),
+                sample_rate=float(sample_rate))
+
+
+def criterion(make: Make, c: Mapping[str, Any]):
+    """A Criterion from the command line's JSON dict (name, value, unit, limit, pass, time_s)."""
+    return make(CRITERION, name=c["name"], value=float(c["value"]), unit=c["unit"],
+                has_limit=c["limit"] is not None,
+                limit=float(c["limit"]) if c["limit"] is not None else 0.0,
+                passed=bool(c["pass"]) if c["pass"] is not None else True,
+                time_of_peak=float(c["time_s"]) if c["time_s"] is not None else math.nan)
+
+
+def criteria_report(make: Make, criteria: Sequence[Mapping[str, Any]], stamp_ns: int,
+                    test_id: str, final: bool, evaluated_until: float):
+    return make(interfaces.CRITERIA_REPORT, header=header(make, stamp_ns), test_id=test_id,
+                final=bool(final), evaluated_until=float(evaluated_until),
+                criteria=[criterion(make, c) for c in criteria])
+
+
+def event_name(msg: Any) -> str:
+    """The name (armed, release, impact, end) of a TestEvent message."""
+    return EVENT_NAMES[msg.event]
+
+
+def criterion_from_message(c: Any) -> dict:
+    """A Criterion message (live or rosbags) back as the command line's JSON dict."""
+    return {"name": c.name, "value": float(c.value), "unit": c.unit,
+            "limit": float(c.limit) if c.has_limit else None,
+            "pass": bool(c.passed) if c.has_limit else None,
+            "time_s": None if np.isnan(c.time_of_peak) else float(c.time_of_peak)}
+
+
+def channel_score(make: Make, fields: Mapping[str, Any]):
+    """A ChannelScore from its fields (``channel_id``, ``iso_grade`` and any of SCORE_FLOATS)."""
+    unknown = set(fields) - {"channel_id", "iso_grade", *SCORE_FLOATS}
+    if unknown:
+        raise ValueError(f"ChannelScore has no field(s) {', '.join(sorted(unknown))}")
+    floats = {name: float(fields.get(name, math.nan)) for name in SCORE_FLOATS}
+    return make(CHANNEL_SCORE, channel_id=fields["channel_id"],
+                iso_grade=fields.get("iso_grade", "undefined"), **floats)
+
+
+def comparison_report(make: Make, scores: Sequence[Mapping[str, Any]], stamp_ns: int,
+                      test_id: str, reference_id: str, final: bool, evaluated_until: float):
+    return make(interfaces.COMPARISON_REPORT, header=header(make, stamp_ns), test_id=test_id,
+                reference_id=reference_id, final=bool(final),
+                evaluated_until=float(evaluated_until),
+                channels=[channel_score(make, s) for s in scores])
