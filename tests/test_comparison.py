@@ -49,7 +49,8 @@ def test_reference_bags_are_small_and_documented():
     for name in ["drop-3m05-as-tested"] + [f"nbdl-15g-{p}" for p in NBDL_PIDS]:
         size = sum(f.stat().st_size for f in (BAGS / name).rglob("*") if f.is_file())
         assert 0 < size < 10e6, name
-        assert name.split("-<")[0] in readme or name.startswith("nbdl") and "nbdl-15g-" in readme
+        # each bag has its section: by name, or as one of the nbdl-15g-<PID> family
+        assert f"## {name} " in readme or (name.startswith("nbdl-15g-") and "## nbdl-15g-<PID> " in readme)
     assert "SYNTHETIC" in readme
 
 
@@ -175,7 +176,12 @@ def test_compare_constant_signals_give_no_nan(tmp_path, capsys):
     assert "NaN" not in out and "Infinity" not in out
     scores = _scores(json.loads(out))
     assert scores["lumbar_fz"]["sprague_geers"]["M"] == pytest.approx(0.1, abs=1e-3)
-    assert "iso18571" in scores["seat_stroke"] or "error" in scores["seat_stroke"]
+    # two constants, the test twice the reference: same shape and phase, 100 % magnitude error
+    stroke = scores["seat_stroke"]
+    assert stroke["sprague_geers"]["M"] == pytest.approx(1.0) and stroke["sprague_geers"]["P"] == 0.0
+    iso = stroke["iso18571"]
+    assert (iso["EP"], iso["EM"], iso["ES"]) == (1.0, 0.0, 1.0)
+    assert iso["Z"] == 0.0 and iso["R"] == pytest.approx(0.4) and iso["grade"] == "poor"
 
 
 def test_compare_report_folder(tmp_path, capsys):

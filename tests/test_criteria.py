@@ -14,7 +14,6 @@ from rig_nodes.core.criteria import (
     DropLimits,
     clip_3ms,
     clip_samples,
-    count_peaks,
     dri,
     dri_response,
     evaluate,
@@ -266,10 +265,9 @@ def test_major_peaks_find_the_double_peak_and_ignore_ripple():
     assert times.size == 2
     np.testing.assert_allclose(times, [0.040, 0.070], atol=0.0015)
     np.testing.assert_allclose(values, [6700 + 400, 5600 + 400], rtol=0.02)
-    assert count_peaks(x, FS) == 2
     single = 6700.0 * np.exp(-((t - 0.05) / 0.01) ** 2)
-    assert count_peaks(single, FS) == 1
-    assert count_peaks(-single, FS) == 0
+    assert find_major_peaks(single, FS)[0].size == 1
+    assert find_major_peaks(-single, FS)[0].size == 0
 
 
 # ------------------------------------------------------------------------------- evaluate

@@ -19,7 +19,6 @@ def nominal():
 
 
 def test_free_fall_speed_and_events(nominal):
-    assert math.sqrt(2 * G0 * 3.05) == pytest.approx(7.734, abs=5e-4)
     assert nominal.impact_speed_mps == pytest.approx(7.734, abs=5e-4)
     events = nominal.events
     assert events["release"] == pytest.approx(-math.sqrt(2 * 3.05 / G0), rel=1e-12)

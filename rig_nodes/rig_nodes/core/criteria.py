@@ -286,13 +286,6 @@ def find_major_peaks(x: np.ndarray, fs: float, min_prominence_frac: float = 0.1,
     return t0 + indices / fs, arr[indices]
 
 
-def count_peaks(x: np.ndarray, fs: float, min_prominence_frac: float = 0.1,
-                min_height_frac: float = 0.5, min_separation_s: float = 0.0) -> int:
-    """Number of major peaks as defined by :func:`find_major_peaks`."""
-    times, _ = find_major_peaks(x, fs, min_prominence_frac, min_height_frac, min_separation_s)
-    return int(times.size)
-
-
 # --------------------------------------------------------------------------------------------
 # All criteria of a drop test
 
