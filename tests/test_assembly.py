@@ -67,3 +67,13 @@ def test_overlapping_cuts_to_the_common_range_and_refuses_mixed_rates():
     s.add(Block("c", "N", 50.0, 0, np.zeros(3)))
     with pytest.raises(ValueError, match="different sample rates"):
         s.overlapping()
+
+
+def test_a_new_test_id_starts_a_new_test_and_the_same_one_keeps_its_progress():
+    p = StreamProgress(["a"])
+    assert p.begin("t1")
+    p.advance("a", 0, 10)
+    assert not p.begin("t1")  # e.g. its ARMED event arriving after its first blocks
+    p.end(10)
+    assert p.complete
+    assert p.begin("t2") and not p.next_index and p.end_index is None and p.test_id == "t2"

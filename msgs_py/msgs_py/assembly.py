@@ -50,6 +50,16 @@ class StreamProgress:
         self.end_index: int | None = None
         self.test_id = ""
 
+    def begin(self, test_id: str) -> bool:
+        """Follow test ``test_id``: a test id other than the current one starts a new test
+        (``reset``); True when it did. Events and blocks of one test travel on different topics
+        and may arrive in either order, so a test is told from the next by its id."""
+        if test_id == self.test_id:
+            return False
+        self.reset()
+        self.test_id = test_id
+        return True
+
     def advance(self, channel_id: str, first_index: int, n_samples: int) -> Gap | None:
         """Note ``n_samples`` from ``first_index`` on ``channel_id``; the Gap if they do not
         continue its stream (``missing`` > 0: samples lost; < 0: an overlap)."""

@@ -105,6 +105,7 @@ class CfcFilterNode(Node):
         return list(groups.values())
 
     def on_blocks(self, blocks: list[Block], stamp_ns: int, test_id: str) -> None:
+        self.progress.begin(test_id)
         out: list[Block] = []
         for group in self._aligned_groups(blocks):
             key = tuple(b.channel_id for b in group)
@@ -125,8 +126,7 @@ class CfcFilterNode(Node):
     def on_event(self, msg: TestEvent) -> None:
         # Events travel on their own topic, so END may overtake the last blocks: each stream
         # is flushed once its input has reached END's sample index.
-        if event_name(msg) == "armed":
-            self.progress.reset()
+        self.progress.begin(msg.test_id)
         if event_name(msg) != "end":
             return
         self.progress.end(msg.sample_index)
