@@ -5,6 +5,8 @@ import argparse
 import sys
 from pathlib import Path
 
+from rig_nodes.cli.options import add_convention_options, conventions_from, said_conventions
+
 NAME = "export"
 HELP = "convert a bag into CSV or ISO-MME"
 
@@ -13,11 +15,20 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("format", choices=("csv", "isomme"))
     p.add_argument("bag", type=Path)
     p.add_argument("--out", required=True, type=Path, help="folder to create")
+    add_convention_options(p)
 
 
 def run(args: argparse.Namespace) -> int:
     from rig_nodes.core.io.recordings import export_csv, export_isomme
 
-    path = (export_csv if args.format == "csv" else export_isomme)(args.bag, args.out)
+    if args.format == "csv":
+        if said_conventions(args):
+            raise ValueError("a channel CSV is rigtwin's own format (catalogue convention); "
+                             "--convention, --accel-zeroed and --polarity do not apply")
+        path = export_csv(args.bag, args.out)
+    else:
+        said = conventions_from(args)
+        path = export_isomme(args.bag, args.out, said)
+        print(f"rig convention -> {said.convention}", file=sys.stderr)
     print(f"wrote {path}", file=sys.stderr)
     return 0
