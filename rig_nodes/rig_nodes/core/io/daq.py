@@ -9,7 +9,9 @@ id), from which :mod:`~rig_nodes.core.io.conventions` settles its polarity.
 """
 from __future__ import annotations
 
+import gc
 import os
+import sys
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -81,10 +83,19 @@ def read_mdf(path: str | os.PathLike[str]) -> list[DaqChannel]:
 
     path = Path(path)
     _check_file(path)
+    problem, hook = None, sys.unraisablehook
+    # asammdf's half-built reader of a damaged file fails again in __del__; keep that quiet
+    sys.unraisablehook = lambda _unraisable: None
     try:
-        mdf = MDF(path)
-    except Exception as err:  # asammdf raises several types for a damaged or foreign file
-        raise DaqFormatError(f"{path}: not a readable MDF file: {_first_line(err)}") from None
+        try:
+            mdf = MDF(path)
+        except Exception as err:  # asammdf raises several types for a damaged or foreign file
+            problem = _first_line(err)
+        gc.collect()
+    finally:
+        sys.unraisablehook = hook
+    if problem is not None:
+        raise DaqFormatError(f"{path}: not a readable MDF file: {problem}")
     out = []
     try:
         for signal in mdf.iter_channels():
