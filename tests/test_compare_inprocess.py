@@ -46,7 +46,9 @@ def test_player_comparator_and_twin_in_one_process(rclpy_context, tmp_path):
     test = sim.result.channels
     from rig_nodes.core.cfc import filter_channelset
 
-    offline = compare_sets(ref, filter_channelset(test), aligned_by_events=True).result
+    offline = compare_sets(ref, filter_channelset(test), align="events",
+                           events=(read_bag(REFERENCE).events, {"impact": 0.0})).result
+    assert offline["alignment"] == live["alignment"]
     for e in offline["channels"]:
         assert scores[e["channel"]]["iso18571"]["R"] == pytest.approx(e["iso18571"]["R"],
                                                                       abs=1e-9)
@@ -79,7 +81,8 @@ def test_two_bags_through_two_players_and_the_comparator(rclpy_context, tmp_path
     live = {e["channel"]: e for e in comparator.final_result["channels"]}
     proc = subprocess.run([sys.executable, "-m", "rig_nodes.cli", "compare", str(ref_bag),
                            str(test_bag), "--json", "--channel", "head_ax", "--channel",
-                           "head_az"], capture_output=True, text=True, check=True)
+                           "head_az", "--align", "threshold"],  # the node's choice without events
+                          capture_output=True, text=True, check=True)
     offline = json.loads(proc.stdout)
     assert comparator.final_result["alignment"] == offline["alignment"]
     for e in offline["channels"]:

@@ -81,7 +81,8 @@ def test_nbdl_subjects_scatter_like_real_people():
     recs = {p: load_recording(BAGS / f"nbdl-15g-{p}") for p in NBDL_PIDS}
     ratings = []
     for other in NBDL_PIDS[1:]:
-        res = compare_sets(recs["1635"].channels, recs[other].channels, ["head_ax", "head_az"])
+        res = compare_sets(recs["1635"].channels, recs[other].channels, ["head_ax", "head_az"],
+                           align="threshold")
         for e in res.result["channels"]:
             ratings.append(e["iso18571"]["R"])
         assert res.result["alignment"]["method"] == "threshold"
@@ -105,7 +106,8 @@ def test_compare_bag_and_csv_give_the_same_numbers(design_run, tmp_path, capsys)
     assert code == 0
     bag_r = json.loads(out_bag)["channels"][0]["iso18571"]["R"]
     csv_r = json.loads(out_csv)["channels"][0]["iso18571"]["R"]
-    # the CSV has no events: it is aligned by a threshold crossing, the same test time base
+    # the CSV has no events: it is rated as given, on the same test time base the bag has
+    assert json.loads(out_csv)["alignment"]["method"] == "none"
     assert csv_r == pytest.approx(bag_r, abs=0.01)
 
 
@@ -193,3 +195,61 @@ def test_compare_report_folder(tmp_path, capsys):
                        "--report", out)
     _one_line(code, err)
     assert sorted(p.name for p in out.iterdir()) == before
+
+
+FS_ANALYTIC = 10_000.0
+
+
+def _cli_scores(capsys, tmp_path: Path, reference: np.ndarray, test: np.ndarray,
+                *extra: str) -> dict:
+    """`rigtwin compare` on two CSV files holding ``reference`` and ``test`` as lumbar_fz."""
+    paths = []
+    for name, values in (("ref", reference), ("test", test)):
+        path = tmp_path / f"{name}.csv"
+        write_channel_csv(path, ChannelSet(FS_ANALYTIC, 0.0, {"lumbar_fz": values}))
+        paths.append(path)
+    code, out, err = run(capsys, "compare", *paths, "--json", *extra)
+    assert code == 0, err
+    return json.loads(out)
+
+
+def _pulse(shift_s: float = 0.0) -> np.ndarray:
+    t = np.arange(3000) / FS_ANALYTIC
+    return 6000.0 * np.exp(-0.5 * ((t - 0.15 - shift_s) / 0.012) ** 2)
+
+
+@pytest.mark.parametrize(("case", "factor", "shift_s"), [
+    ("scaled", 1.3, 0.0), ("inverted", -1.0, 0.0), ("shifted", 1.0, 0.006)])
+def test_sprague_geers_and_russell_through_the_cli_match_their_analytic_answers(
+        tmp_path, capsys, case, factor, shift_s):
+    """REFERENCE §6 definitions on a Gaussian pulse m (sigma 12 ms) and c = k m or m(t - tau):
+    S&G M = k - 1 (|k| - 1 in energy), P = 0 (scaled), 1 (inverted), arccos(exp(-tau²/4σ²))/π
+    (shifted; the pulse lies well inside the record); Russell with the same P."""
+    m, c = _pulse(), factor * _pulse(shift_s)
+    result = _cli_scores(capsys, tmp_path, m, c)
+    assert result["alignment"] == {"method": "none", "lag_s": 0.0, "channel": None, "event": None}
+    entry = result["channels"][0]
+    k = abs(factor)
+    phase = {"scaled": 0.0, "inverted": 1.0,
+             "shifted": np.arccos(np.exp(-shift_s**2 / (4 * 0.012**2))) / np.pi}[case]
+    sg_m = k - 1.0
+    relative = (k**2 - 1.0) / k
+    ru_m = np.sign(relative) * np.log10(1.0 + abs(relative))
+    expected = {"sprague_geers": (sg_m, phase, np.hypot(sg_m, phase)),
+                "russell": (ru_m, phase, np.sqrt(np.pi / 4 * (ru_m**2 + phase**2)))}
+    for metric, (mm, pp, cc) in expected.items():
+        got = entry[metric]
+        assert (got["M"], got["P"], got["C"]) == pytest.approx((mm, pp, cc), abs=1e-3), metric
+    if case == "shifted":  # asked for, a threshold alignment takes the shift out again
+        (tmp_path / "aligned").mkdir()
+        aligned = _cli_scores(capsys, tmp_path / "aligned", m, c, "--align", "threshold")
+        assert aligned["alignment"]["lag_s"] == pytest.approx(shift_s, abs=1e-4)
+        assert aligned["channels"][0]["sprague_geers"]["P"] < 0.01
+
+
+def test_align_events_is_refused_without_events(tmp_path, capsys):
+    paths = []
+    for name in ("a", "b"):
+        paths.append(tmp_path / f"{name}.csv")
+        write_channel_csv(paths[-1], ChannelSet(FS_ANALYTIC, 0.0, {"lumbar_fz": _pulse()}))
+    _one_line(*run(capsys, "compare", *paths, "--align", "events")[::2], "impact")

@@ -7,6 +7,7 @@ at 10 kHz and computes the DTW on an n × n matrix, so each case costs it a few 
 from __future__ import annotations
 
 import csv
+import functools
 from pathlib import Path
 
 import numpy as np
@@ -78,8 +79,10 @@ PAIRS = {
 }
 
 
-def _peer_scores(ref: np.ndarray, tst: np.ndarray):
-    peer = peer_rating(ref, tst, FS)
+@functools.cache
+def _peer_scores_of(name: str, data: Path):
+    """The peer's scores and shift for pair ``name`` (computed once: each costs seconds)."""
+    peer = peer_rating(*PAIRS[name](data), FS)
     return peer_scores(peer), peer._n_eps
 
 
@@ -87,9 +90,32 @@ def _peer_scores(ref: np.ndarray, tst: np.ndarray):
 def test_scores_agree_with_peer(name, real_data):
     ref, tst = PAIRS[name](real_data)
     ours = iso18571(ref, tst, FS)
-    peer, peer_shift = _peer_scores(ref, tst)
+    peer, peer_shift = _peer_scores_of(name, real_data)
     assert abs(round(ours.phase_shift_s * FS)) == peer_shift
     for key, value in peer.items():
         assert getattr(ours, key) == pytest.approx(value, abs=TOLERANCE), key
     # The pairs are chosen to be informative: not all-perfect, not all-zero.
     assert 0.2 < ours.R < 0.99
+
+
+@pytest.mark.parametrize("name", sorted(PAIRS))
+def test_command_line_agrees_with_peer(name, real_data, tmp_path, capsys):
+    """`rigtwin compare REF.csv TEST.csv` rates the pair as given (no alignment): every ISO/TS
+    18571 component within TOLERANCE of the peer's."""
+    import json
+
+    from msgs_py.channelset import ChannelSet
+    from rig_nodes.cli.main import main
+    from rig_nodes.core.io.csv_io import write_channel_csv
+
+    ref, tst = PAIRS[name](real_data)
+    paths = [tmp_path / "ref.csv", tmp_path / "test.csv"]
+    for path, values in zip(paths, (ref, tst), strict=True):
+        write_channel_csv(path, ChannelSet(FS, 0.0, {"lumbar_fz": values}))
+    assert main(["compare", *map(str, paths), "--json"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert result["alignment"]["method"] == "none" and result["alignment"]["lag_s"] == 0.0
+    ours = result["channels"][0]["iso18571"]
+    peer, _ = _peer_scores_of(name, real_data)
+    for key, value in peer.items():
+        assert ours[key] == pytest.approx(value, abs=TOLERANCE), key

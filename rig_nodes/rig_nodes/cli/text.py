@@ -22,10 +22,9 @@ def format_criteria(criteria: list[dict]) -> str:
 
 
 def format_comparison(result: dict, reference_label: str, test_label: str) -> str:
-    align = result["alignment"]
-    head = (f"{test_label} vs {reference_label}: aligned by {align['method']}"
-            + (f" (lag {align['lag_s'] * 1e3:.2f} ms on {align['channel']})"
-               if align["method"] != "events" else ""))
+    from rig_nodes.core.compare.sets import describe_alignment
+
+    head = f"{test_label} vs {reference_label}: {describe_alignment(result['alignment'])}"
     rows = [head, f"{'channel':<24}{'ISO R':>7} {'grade':<10}{'Z':>6}{'EP':>6}{'EM':>6}{'ES':>6}"
                   f"{'S&G C':>8}{'wavelet':>9}{'whole r':>9}{'peak err':>10}"]
     for e in result["channels"]:

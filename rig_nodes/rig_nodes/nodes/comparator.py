@@ -114,7 +114,8 @@ class ComparatorNode(Node):
             return None
         by_events = all("impact" in s.events for s in self.sides.values())
         try:
-            return compare_sets(ref, test, aligned_by_events=by_events)
+            return compare_sets(ref, test, align="events" if by_events else "threshold",
+                                events=(self.sides["reference"].events, self.sides["test"].events))
         except ValueError as err:  # e.g. no overlap yet: wait for more data
             self.get_logger().debug(f"no comparison yet: {err}")
             return None

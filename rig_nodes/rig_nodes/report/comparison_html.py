@@ -44,6 +44,7 @@ from matplotlib.ticker import MaxNLocator
 
 from msgs_py.catalogue import CATALOGUE, G0
 from msgs_py.channelset import ChannelSet
+from rig_nodes.core.compare.sets import describe_alignment
 from rig_nodes.core.compare.wavelet import (
     DEFAULT_WAVELET,
     default_level,
@@ -680,11 +681,7 @@ def write_comparison_report(
     json_path = out_dir / "report.json"
     atomic_write_text(json_path, json.dumps(payload, indent=2, allow_nan=False) + "\n")
 
-    alignment = result.get("alignment") or {}
-    lag = alignment.get("lag_s")
-    align_text = (f"alignment: {alignment.get('method', 'none')}, lag "
-                  f"{_num(lag * 1e3, '+.3f') if lag is not None else '—'} ms"
-                  + (f" (from channel {alignment['channel']})" if alignment.get("channel") else ""))
+    align_text = describe_alignment(result.get("alignment") or {"method": "none"})
     grid_text = (f"{reference.n_samples} samples at {fs:g} Hz from t0 = {reference.t0 * 1e3:.2f} ms "
                  f"({reference.n_samples / fs * 1e3:.1f} ms)")
     nav = "".join(f'<a href="#ch-{_esc(_UNSAFE_FILENAME.sub("_", e["channel"]))}">{_esc(e["channel"])}</a>'

@@ -8,6 +8,7 @@ from rig_nodes.cli.text import format_comparison, print_json
 
 NAME = "compare"
 HELP = "score a test against a reference, channel by channel"
+ALIGNMENTS = ("none", "events", "threshold")
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -15,6 +16,11 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("test", type=Path, help="bag (folder or .mcap) or channel CSV")
     p.add_argument("--channel", dest="channels", action="append", default=[], metavar="NAME",
                    help="compare only this channel (repeatable)")
+    p.add_argument("--align", choices=ALIGNMENTS, default=None,
+                   help="none: rate the signals on their own time axes; events: shift the test "
+                        "by the difference of the impact events; threshold: by a threshold "
+                        "crossing plus lag search (default: events when both recordings carry "
+                        "test events, else none)")
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")
     p.add_argument("--report", type=Path, default=None, metavar="DIR",
                    help="write report.json, PNG plots and report.html into DIR (must not exist)")
@@ -25,9 +31,10 @@ def run(args: argparse.Namespace) -> int:
     from rig_nodes.core.io.recordings import load_recording
 
     reference, test = load_recording(args.reference), load_recording(args.test)
-    by_events = "impact" in reference.events and "impact" in test.events
+    align = args.align or ("events" if "impact" in reference.events and "impact" in test.events
+                           else "none")
     comparison = compare_sets(reference.channels, test.channels, args.channels or None,
-                              aligned_by_events=by_events)
+                              align=align, events=(reference.events, test.events))
     if args.report:
         from rig_nodes.core.io.atomic import atomic_directory
         from rig_nodes.report.comparison_html import write_comparison_report

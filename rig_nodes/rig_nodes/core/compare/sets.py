@@ -12,6 +12,7 @@ from rig_nodes.core.compare import ComparisonError, align_by_threshold, common_g
 
 # channels that see the impact first and cleanest: the threshold alignment is measured on these
 ALIGNMENT_CHANNELS = ("carriage_az", "floor_az", "seat_pan_az", "pelvis_az", "lumbar_fz")
+ALIGNMENTS = ("none", "events", "threshold")
 
 
 @dataclass
@@ -35,27 +36,68 @@ def paired_channels(reference: ChannelSet, test: ChannelSet,
     return common
 
 
+def alignment_lag(reference: ChannelSet, test: ChannelSet, names: list[str], align: str, *,
+                  events: tuple[dict[str, float], dict[str, float]] | None = None,
+                  max_lag_s: float = 0.05) -> dict:
+    """The delay of ``test`` behind ``reference`` (s, positive: the test happens later) that
+    ``align`` asks for, as the JSON ``alignment`` record ``{"method", "lag_s", "channel",
+    "event"}``.
+
+    * ``none``: lag 0; the signals are rated as given, on their own time axes.
+    * ``events``: the difference of the two recordings' ``impact`` event times (``events`` =
+      (reference events, test events)); 0 when both time bases start the test at impact.
+    * ``threshold``: measured once, on the first available channel of ALIGNMENT_CHANNELS (else
+      the first pair), by a threshold crossing refined by a lag search
+      (:func:`~rig_nodes.core.compare.channel.align_by_threshold`), then applied to every channel.
+    """
+    if align not in ALIGNMENTS:
+        raise ComparisonError(f"unknown alignment {align!r} (expected {', '.join(ALIGNMENTS)})")
+    record = {"method": align, "lag_s": 0.0, "channel": None, "event": None}
+    if align == "events":
+        ref_events, test_events = events or ({}, {})
+        missing = [side for side, ev in (("reference", ref_events), ("test", test_events))
+                   if "impact" not in ev]
+        if missing:
+            raise ComparisonError(f"alignment by events needs an impact event in the "
+                                  f"{' and the '.join(missing)}; use --align none or threshold")
+        record.update(lag_s=float(test_events["impact"] - ref_events["impact"]), event="impact")
+    elif align == "threshold":
+        channel = next((c for c in ALIGNMENT_CHANNELS if c in names), names[0])
+        fs = max(reference.fs, test.fs)
+        _, ref_a, tst_a = common_grid(reference.channels[channel], reference.fs, reference.t0,
+                                      test.channels[channel], test.fs, test.t0, fs)
+        record.update(lag_s=float(align_by_threshold(ref_a, tst_a, fs, max_lag_s=max_lag_s)),
+                      channel=channel)
+    return record
+
+
+def describe_alignment(alignment: dict) -> str:
+    """The ``alignment`` record of a comparison in words: the method and the shift applied."""
+    method = alignment.get("method", "none")
+    if method == "none":
+        return "not aligned (rated on their own time axes)"
+    source = f"{alignment.get('event') or 'impact'} events" if method == "events" \
+        else f"threshold crossing on {alignment.get('channel')}"
+    return f"aligned by {source}, test shifted by {-alignment['lag_s'] * 1e3:+.3f} ms"
+
+
 def compare_sets(reference: ChannelSet, test: ChannelSet, channels: list[str] | None = None, *,
-                 aligned_by_events: bool = False, max_lag_s: float = 0.05) -> SetComparison:
+                 align: str = "none",
+                 events: tuple[dict[str, float], dict[str, float]] | None = None,
+                 max_lag_s: float = 0.05) -> SetComparison:
     """Score every paired channel of ``test`` against ``reference``.
 
-    Alignment: when both sides carry test events their time bases already share the test's
-    time zero (``method: events``, lag 0). Otherwise the test's delay is measured once, on the
-    first available channel of ALIGNMENT_CHANNELS (else the first pair), by a threshold
-    crossing refined by a lag search, and applied to every channel (``method: threshold``).
-    Both sides are then interpolated onto one grid at the higher of the two rates, over the
-    time span both cover. A channel whose comparison is undefined (e.g. identically zero)
-    gets ``{"channel", "error"}`` instead of scores.
+    Alignment is a choice (:func:`alignment_lag`): ``none`` (default) rates the signals on their
+    own time axes, as ISO/TS 18571 expects (it judges phase itself); ``events`` and
+    ``threshold`` shift the test by the lag they find.  The result's ``alignment`` says which
+    was used and the lag applied.  Both sides are then interpolated onto one grid at the higher
+    of the two rates, over the time span both cover. A channel whose comparison is undefined
+    (e.g. identically zero) gets ``{"channel", "error"}`` instead of scores.
     """
     names = paired_channels(reference, test, channels)
     fs = max(reference.fs, test.fs)
-    lag, align_channel = 0.0, None
-    if not aligned_by_events:
-        align_channel = next((c for c in ALIGNMENT_CHANNELS if c in names), names[0])
-        _, ref_a, tst_a = common_grid(reference.channels[align_channel], reference.fs,
-                                      reference.t0, test.channels[align_channel], test.fs,
-                                      test.t0, fs)
-        lag = align_by_threshold(ref_a, tst_a, fs, max_lag_s=max_lag_s)
+    alignment = alignment_lag(reference, test, names, align, events=events, max_lag_s=max_lag_s)
+    lag = alignment["lag_s"]
     grid_ref, grid_test, entries = {}, {}, []
     t = None
     for name in names:
@@ -71,9 +113,7 @@ def compare_sets(reference: ChannelSet, test: ChannelSet, channels: list[str] | 
             if channels and len(channels) == 1:
                 raise ComparisonError(f"{name}: {err}") from None
             entries.append({"channel": name, "error": str(err)})
-    result = {"alignment": {"method": "events" if aligned_by_events else "threshold",
-                            "lag_s": float(lag), "channel": align_channel},
-              "fs_hz": float(fs), "t0_s": t0, "n_samples": int(len(t)), "channels": entries}
+    result = {"alignment": alignment, "fs_hz": float(fs), "t0_s": t0, "n_samples": int(len(t)), "channels": entries}
     units_ref = {n: reference.units.get(n, "") for n in names}
     return SetComparison(result, ChannelSet(fs, t0, grid_ref, units_ref),
                          ChannelSet(fs, t0, grid_test, dict(units_ref)))
