@@ -16,6 +16,10 @@ NAME = "demo"
 HELP = "run the live graph on drop-3m05 and report"
 SCENARIO = "drop-3m05"
 # the repository's bags/ (env.sh sets RIGTWIN_ROOT; the source tree's when run from it)
+# The twin the demo compares with the as-tested bag: the seat absorber at its 11 kN sizing
+# (the scenario is calibrated to the 12.3 kN the test measured). NOTE: this override path
+# belongs to the solver's scenario schema and may change with the solver being rebuilt.
+DESIGN_VALUE_OVERRIDES = ("seat.ea.rate_factor=1.0",)
 REFERENCE_BAG = (Path(os.environ.get("RIGTWIN_ROOT", Path(__file__).resolve().parents[4]))
                  / "bags" / "drop-3m05-as-tested")
 
@@ -31,6 +35,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--reference", type=Path, default=None,
                    help="reference bag to compare with (default: bags/drop-3m05-as-tested)")
     p.add_argument("--no-compare", action="store_true", help="skip the live comparison")
+    p.add_argument("--calibrated", action="store_true",
+                   help="run the calibrated twin instead of the design-value one (seat absorber "
+                        "at its 11 kN sizing) that the comparison is meant to show")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -38,11 +45,13 @@ def run(args: argparse.Namespace) -> int:
     out.parent.mkdir(parents=True, exist_ok=True)
     reference = None if args.no_compare else (args.reference or REFERENCE_BAG)
     return run_demo(out, paced=not args.unpaced, transport=args.transport, timeout=args.timeout,
-                    reference=reference if reference and Path(reference).exists() else None)
+                    reference=reference if reference and Path(reference).exists() else None,
+                    overrides=() if args.calibrated else DESIGN_VALUE_OVERRIDES)
 
 
 def run_demo(out: Path, paced: bool = True, timeout: float = 120.0,
-             reference: Path | None = None, transport: str = "blocks") -> int:
+             reference: Path | None = None, transport: str = "blocks",
+             overrides: tuple[str, ...] = DESIGN_VALUE_OVERRIDES) -> int:
     from msgs_py.bags import read_bag
     from msgs_py.catalogue import DROP_RIG_CHANNELS
     from rig_nodes.core.drop_figures import drop_figures
@@ -72,7 +81,8 @@ def run_demo(out: Path, paced: bool = True, timeout: float = 120.0,
             graph.start("cfc_filter", "rig_nodes", "cfc_filter", {**twin["cfc_filter"], "cfc": 180})
             graph.start("simulator", "sim_nodes", "simulator",
                         {**twin["simulator"], "scenario": SCENARIO, "paced": paced,
-                         "test_id": f"{SCENARIO}-demo", "start_delay": 0.5})
+                         "test_id": f"{SCENARIO}-demo", "start_delay": 0.5,
+                         "overrides": list(overrides) or [""]})
             graph.wait(["simulator", "evaluator", "recorder"]
                        + (["player", "comparator"] if compare else []), t_start + timeout)
         finally:
@@ -90,6 +100,7 @@ def run_demo(out: Path, paced: bool = True, timeout: float = 120.0,
         plots = plot_channels(filtered, tmp, f"{SCENARIO} (twin, CFC 180)")
         report = {"test_id": contents.test_id, "scenario": SCENARIO, "domain_id": graph.domain_id,
                   "paced": paced, "transport": transport, "wall_s": wall, "lost_samples": lost,
+                  "overrides": list(overrides),
                   "criteria_final": contents.criteria_final, "criteria": contents.criteria,
                   "drop_figures": figures, "topics": contents.topics,
                   "plots": [p.name for p in plots]}
@@ -98,12 +109,16 @@ def run_demo(out: Path, paced: bool = True, timeout: float = 120.0,
             comparison = json.loads((tmp / "comparison" / "report.json").read_text())
             report["comparison"] = {"reference": str(reference), **comparison["comparison"]}
         write_json(tmp / "report.json", report)
-    print(f"rigtwin demo: {SCENARIO}, live graph on ROS domain {graph.domain_id} "
+    twin_text = (f"design-value twin ({', '.join(overrides)}: seat absorber at its 11 kN sizing)"
+                 if overrides else "calibrated twin")
+    print(f"rigtwin demo: {SCENARIO}, {twin_text}, live graph on ROS domain {graph.domain_id} "
           f"({'paced' if paced else 'unpaced'}, {transport}, {wall:.1f} s wall, "
           f"{lost} samples lost)\n")
     print("Injury criteria (final report of the evaluator node, CFC 180 channels)")
     print(format_criteria(contents.criteria))
-    print("\nCalibration figures against the published drop test (REFERENCE.md §1 B)")
+    print("\nCalibration figures against the published drop test (REFERENCE.md §1 B)"
+          + (f"; the {twin_text.split(' (')[0]} is not meant to meet the EA load band"
+             if overrides else ""))
     print(format_figures(figures))
     if comparison is not None:
         print(f"\nLive comparison with the reference bag {reference} (comparator node)")

@@ -78,7 +78,7 @@ def describe_alignment(alignment: dict) -> str:
         return "not aligned (rated on their own time axes)"
     source = f"{alignment.get('event') or 'impact'} events" if method == "events" \
         else f"threshold crossing on {alignment.get('channel')}"
-    return f"aligned by {source}, test shifted by {-alignment['lag_s'] * 1e3:+.3f} ms"
+    return f"aligned by {source}, test shifted by {(0.0 - alignment['lag_s']) * 1e3:+.3f} ms"
 
 
 def compare_sets(reference: ChannelSet, test: ChannelSet, channels: list[str] | None = None, *,
