@@ -408,3 +408,6 @@ def test_align_by_threshold_recovers_delay():
     assert np.max(np.abs(0.9 * r - t)) < 1e-9 * np.abs(ref).max()
     with pytest.raises(ComparisonError):
         align_by_threshold(ref, tst, FS_DAQ, max_lag_s=0.001)
+    # an inverted copy aligns where it is most anti-correlated, not a few samples off
+    assert align_by_threshold(ref, -tst, FS_DAQ) == pytest.approx(delay, abs=0.1 / FS_DAQ)
+    assert align_by_threshold(ref, -ref, FS_DAQ) == 0.0

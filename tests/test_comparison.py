@@ -240,11 +240,12 @@ def test_sprague_geers_and_russell_through_the_cli_match_their_analytic_answers(
     for metric, (mm, pp, cc) in expected.items():
         got = entry[metric]
         assert (got["M"], got["P"], got["C"]) == pytest.approx((mm, pp, cc), abs=1e-3), metric
-    if case == "shifted":  # asked for, a threshold alignment takes the shift out again
-        (tmp_path / "aligned").mkdir()
-        aligned = _cli_scores(capsys, tmp_path / "aligned", m, c, "--align", "threshold")
-        assert aligned["alignment"]["lag_s"] == pytest.approx(shift_s, abs=1e-4)
-        assert aligned["channels"][0]["sprague_geers"]["P"] < 0.01
+    # asked for, a threshold alignment takes a shift out again and leaves an inverted copy be
+    (tmp_path / "aligned").mkdir()
+    aligned = _cli_scores(capsys, tmp_path / "aligned", m, c, "--align", "threshold")
+    assert aligned["alignment"]["lag_s"] == pytest.approx(shift_s, abs=1e-4)
+    assert aligned["channels"][0]["sprague_geers"]["P"] == pytest.approx(
+        1.0 if case == "inverted" else 0.0, abs=1e-3)
 
 
 def test_align_events_is_refused_without_events(tmp_path, capsys):

@@ -114,8 +114,9 @@ def align_by_threshold(
     Coarse estimate: the difference between the first samples where ``|x|`` reaches
     ``threshold_frac`` of its maximum in each signal (polarity-free, so it works for compressive
     and tensile peaks alike).  Refinement: the lag within ``±refine_s`` of the coarse one that
-    maximises the correlation coefficient of the overlapping parts, interpolated to a fraction of
-    a sample by a parabola through the best lag and its neighbours.  The result is limited to
+    maximises the magnitude of the correlation coefficient of the overlapping parts (so an
+    inverted copy aligns too), interpolated to a fraction of a sample by a parabola through the
+    best lag and its neighbours.  The result is limited to
     ``|lag| ≤ max_lag_s``; :class:`ComparisonError` if the threshold crossings are further apart.
     Both signals are on one grid (rate ``fs``, equal length).
     """
@@ -139,10 +140,12 @@ def align_by_threshold(
     if not window.any():
         return coarse / fs
     candidates = np.flatnonzero(window)
-    best = int(candidates[np.argmax(rho[candidates])])
+    # |rho|: a copy of opposite polarity (c = -m) aligns where it is most anti-correlated
+    magnitude = np.abs(rho)
+    best = int(candidates[np.argmax(magnitude[candidates])])
     offset = 0.0
     if 0 < best < lags.size - 1 and defined[best - 1] and defined[best + 1]:
-        left, mid, right = rho[best - 1], rho[best], rho[best + 1]
+        left, mid, right = magnitude[best - 1], magnitude[best], magnitude[best + 1]
         curvature = left - 2.0 * mid + right
         if curvature < 0.0:
             offset = float(np.clip(0.5 * (left - right) / curvature, -0.5, 0.5))
