@@ -4,6 +4,7 @@ from __future__ import annotations
 import os
 import random
 from pathlib import Path
+from typing import NamedTuple
 
 import pytest
 
@@ -38,3 +39,31 @@ REAL_DATA = Path(__file__).resolve().parent / "data"
 def real_data() -> Path:
     """The real measured data kept in the repository (tests/data, see its README)."""
     return REAL_DATA
+
+
+class CliResult(NamedTuple):
+    """What one in-process ``rigtwin`` call returned and printed: ``(code, out, err)``."""
+
+    code: int
+    out: str
+    err: str
+
+    def assert_one_line_error(self, *words: str) -> None:
+        """Exit 2, one line on stderr naming each of ``words``, no traceback."""
+        assert self.code == 2, (self.code, self.err)
+        assert len(self.err.strip().splitlines()) == 1 and "Traceback" not in self.err, self.err
+        for w in words:
+            assert w in self.err, self.err
+
+
+@pytest.fixture
+def rigtwin(capsys):
+    """Run ``rigtwin ARGS...`` in process: ``rigtwin("compare", a, b, "--json") -> CliResult``."""
+    from rig_nodes.cli.main import main
+
+    def run(*argv) -> CliResult:
+        code = main([str(a) for a in argv])
+        out, err = capsys.readouterr()
+        return CliResult(code, out, err)
+
+    return run

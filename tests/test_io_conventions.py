@@ -10,25 +10,11 @@ import pytest
 from msgs_py.bags import read_bag
 from msgs_py.catalogue import CATALOGUE, G0
 from msgs_py.channelset import ChannelSet
-from rig_nodes.cli.main import main
 from rig_nodes.core.io.conventions import CONVENTIONS_KEY, ChannelConversion, code_sign, conversion
 from rig_nodes.core.io.isomme import read_isomme, write_isomme
 
 FS = 10_000.0
 LUMBAR, PELVIS, SEAT_EA = "11LUSP0000H2FOZP", "11PELV0000H2ACZP", "10SEAT0000EAFOZP"
-
-
-def run(capsys, *argv) -> tuple[int, str, str]:
-    code = main([str(a) for a in argv])
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
-def one_line_error(result, *words) -> None:
-    code, _, err = result
-    assert code == 2 and len(err.strip().splitlines()) == 1 and "Traceback" not in err, err
-    for w in words:
-        assert w in err, err
 
 
 @pytest.mark.parametrize(("code", "sign"), [
@@ -81,18 +67,16 @@ def _j211_drop(tmp_path: Path) -> Path:
                         {"Data format edition number": "1.6", "Title": "J211 drop"})
 
 
-def test_j211_lumbar_compression_imports_positive_and_fails_the_limit(tmp_path, capsys):
+def test_j211_lumbar_compression_imports_positive_and_fails_the_limit(tmp_path, rigtwin):
     src, bag = _j211_drop(tmp_path), tmp_path / "bag"
-    one_line_error(run(capsys, "import", "isomme", src, "--out", bag, "--polarity",
-                       f"{SEAT_EA}=-1"), "pelvis_az", "--accel-zeroed")
-    one_line_error(run(capsys, "import", "isomme", src, "--out", bag, "--accel-zeroed", "yes"),
-                   SEAT_EA, "--polarity")
-    one_line_error(run(capsys, "import", "isomme", src, "--out", bag, "--accel-zeroed", "yes",
-                       "--polarity", f"{SEAT_EA}=-1", "--polarity", "11WARP0000H2FOZP=-1"),
-                   "11WARP0000H2FOZP")
+    imported = ("import", "isomme", src, "--out", bag)
+    rigtwin(*imported, "--polarity", f"{SEAT_EA}=-1").assert_one_line_error(
+        "pelvis_az", "--accel-zeroed")
+    rigtwin(*imported, "--accel-zeroed", "yes").assert_one_line_error(SEAT_EA, "--polarity")
+    rigtwin(*imported, "--accel-zeroed", "yes", "--polarity", f"{SEAT_EA}=-1",
+            "--polarity", "11WARP0000H2FOZP=-1").assert_one_line_error("11WARP0000H2FOZP")
     assert not bag.exists()
-    code, _, err = run(capsys, "import", "isomme", src, "--out", bag, "--accel-zeroed", "yes",
-                       "--polarity", f"{SEAT_EA}=-1")
+    code, _, err = rigtwin(*imported, "--accel-zeroed", "yes", "--polarity", f"{SEAT_EA}=-1")
     assert code == 0 and "zeroed at rest" in err
     contents = read_bag(bag)
     raw = contents.raw
@@ -105,7 +89,7 @@ def test_j211_lumbar_compression_imports_positive_and_fails_the_limit(tmp_path, 
     assert meta["source_convention"] == "sae-j211" and meta["accel_zeroed_at_rest"] is True
     assert meta["channels"]["lumbar_fz"]["sign"] == -1
     assert meta["channels"]["seat_ea_fz"]["reason"].startswith("given by the user")
-    code, out, _ = run(capsys, "criteria", bag, "--json")
+    code, out, _ = rigtwin("criteria", bag, "--json")
     lumbar = {c["name"]: c for c in json.loads(out)["criteria"]}["lumbar_compression_peak"]
     assert code == 0 and lumbar["value"] > CATALOGUE_LIMIT_N and lumbar["pass"] is False
     assert lumbar["limit"] == CATALOGUE_LIMIT_N
@@ -114,12 +98,12 @@ def test_j211_lumbar_compression_imports_positive_and_fails_the_limit(tmp_path, 
 CATALOGUE_LIMIT_N = 6672.0
 
 
-def test_isomme_export_import_round_trips_in_both_conventions(tmp_path, capsys):
+def test_isomme_export_import_round_trips_in_both_conventions(tmp_path, rigtwin):
     src = _j211_drop(tmp_path)
     args = ["--accel-zeroed", "yes", "--polarity", f"{SEAT_EA}=-1"]
-    assert run(capsys, "import", "isomme", src, "--out", tmp_path / "bag", *args)[0] == 0
+    assert rigtwin("import", "isomme", src, "--out", tmp_path / "bag", *args).code == 0
     # the signs and zeroing the import recorded are reused: the J211 file comes back
-    assert run(capsys, "export", "isomme", tmp_path / "bag", "--out", tmp_path / "j211")[0] == 0
+    assert rigtwin("export", "isomme", tmp_path / "bag", "--out", tmp_path / "j211").code == 0
     original, back = read_isomme(src), read_isomme(tmp_path / "j211")
     for a, b in zip(original.channels, back.channels, strict=True):
         assert a.code == b.code
@@ -131,10 +115,10 @@ def test_isomme_export_import_round_trips_in_both_conventions(tmp_path, capsys):
     for convention in ("sae-j211", "rig"):
         exported, again = tmp_path / f"out-{convention}", tmp_path / f"again-{convention}"
         conv = ["--convention", convention, "--accel-zeroed", "no"]
-        assert run(capsys, "export", "isomme", tmp_path / "bag", "--out", exported, *conv)[0] == 0
+        assert rigtwin("export", "isomme", tmp_path / "bag", "--out", exported, *conv).code == 0
         # the lab's own load cell keeps the sign the user gave; the rig convention needs none
         said = ["--polarity", f"{SEAT_EA}=-1"] if convention == "sae-j211" else []
-        assert run(capsys, "import", "isomme", exported, "--out", again, *conv, *said)[0] == 0
+        assert rigtwin("import", "isomme", exported, "--out", again, *conv, *said).code == 0
         again_raw = read_bag(again).raw
         for name, values in bag.channels.items():
             np.testing.assert_array_equal(again_raw.channels[name], values, err_msg=name)
@@ -142,22 +126,22 @@ def test_isomme_export_import_round_trips_in_both_conventions(tmp_path, capsys):
         assert (file_lumbar.min() < -6000) == (convention == "sae-j211")
 
 
-def test_export_of_a_twin_bag_needs_the_structural_polarities(tmp_path, capsys):
+def test_export_of_a_twin_bag_needs_the_structural_polarities(tmp_path, rigtwin):
     chset = ChannelSet(1000.0, 0.0, {"lumbar_fz": np.linspace(0, 5000, 50),
                                      "seat_ea_fz": np.linspace(0, 11000, 50)})
     from msgs_py.bags import write_channelset_bag
 
     bag = write_channelset_bag(tmp_path / "twin", chset, test_id="twin")
-    one_line_error(run(capsys, "export", "isomme", bag, "--out", tmp_path / "x"), "seat_ea_fz",
-                   "--polarity")
+    rigtwin("export", "isomme", bag, "--out", tmp_path / "x").assert_one_line_error(
+        "seat_ea_fz", "--polarity")
     assert not (tmp_path / "x").exists()
-    assert run(capsys, "export", "isomme", bag, "--out", tmp_path / "x", "--polarity",
-               "seat_ea_fz=+1")[0] == 0
+    assert rigtwin("export", "isomme", bag, "--out", tmp_path / "x", "--polarity",
+               "seat_ea_fz=+1").code == 0
     by_code = {c.code: c.values for c in read_isomme(tmp_path / "x").channels}
     np.testing.assert_array_equal(by_code[CATALOGUE["lumbar_fz"].iso_code], -chset.channels["lumbar_fz"])
     np.testing.assert_array_equal(by_code[SEAT_EA], chset.channels["seat_ea_fz"])
 
 
-def test_csv_takes_no_convention_options(tmp_path, capsys):
-    one_line_error(run(capsys, "import", "csv", tmp_path / "a.csv", "--out", tmp_path / "b",
-                       "--polarity", "x=+1"), "CSV")
+def test_csv_takes_no_convention_options(tmp_path, rigtwin):
+    rigtwin("import", "csv", tmp_path / "a.csv", "--out", tmp_path / "b",
+            "--polarity", "x=+1").assert_one_line_error("CSV")

@@ -14,7 +14,6 @@ from nptdms import TdmsFile
 
 from msgs_py.bags import read_bag
 from msgs_py.catalogue import G0
-from rig_nodes.cli.main import main
 from rig_nodes.core.io.conventions import CONVENTIONS_KEY
 from rig_nodes.core.io.daq import read_mdf, read_tdms
 
@@ -22,33 +21,19 @@ NPTDMS_DATA = Path(nptdms.__file__).parent / "test" / "data"
 LUMBAR = "11LUSP0000H2FOZP"
 
 
-def run(capsys, *argv) -> tuple[int, str, str]:
-    code = main([str(a) for a in argv])
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
-def one_line_error(result, *words) -> None:
-    code, _, err = result
-    assert code == 2 and len(err.strip().splitlines()) == 1 and "Traceback" not in err, err
-    for w in words:
-        assert w in err, err
-
-
-def test_tdms_labview_example_through_a_channel_map(tmp_path, capsys):
+def test_tdms_labview_example_through_a_channel_map(tmp_path, rigtwin):
     src = NPTDMS_DATA / "big_endian.tdms"  # LabVIEW example (time domain), big-endian
     channels = {c.name: c for c in read_tdms(src)}
     assert set(channels) == {"Measured Data/Amplitude sweep", "Measured Data/Phase sweep"}
     sweep = channels["Measured Data/Amplitude sweep"]
     assert (sweep.fs, sweep.t0, sweep.values.size, sweep.unit) == (1000.0, 0.0, 3500, None)
     bag = tmp_path / "bag"
-    one_line_error(run(capsys, "import", "tdms", src, "--out", bag), "Amplitude sweep", "--map")
-    one_line_error(run(capsys, "import", "tdms", src, "--out", bag, "--map",
-                       f"Amplitude sweep={LUMBAR}"), "unit", "--unit")
-    code, _, _ = run(capsys, "import", "tdms", src, "--out", bag,
-                     "--map", f"Amplitude sweep={LUMBAR}", "--unit", "Amplitude sweep=kN",
-                     "--map", "Measured Data/Phase sweep=11FEMRLE00H2FOZP")
-    assert code == 0
+    rigtwin("import", "tdms", src, "--out", bag).assert_one_line_error("Amplitude sweep", "--map")
+    rigtwin("import", "tdms", src, "--out", bag, "--map",
+            f"Amplitude sweep={LUMBAR}").assert_one_line_error("unit", "--unit")
+    assert rigtwin("import", "tdms", src, "--out", bag,
+                   "--map", f"Amplitude sweep={LUMBAR}", "--unit", "Amplitude sweep=kN",
+                   "--map", "Measured Data/Phase sweep=11FEMRLE00H2FOZP").code == 0
     contents = read_bag(bag)
     truth = TdmsFile.read(src)["Measured Data"]
     # J211 tension + -> catalogue compression +: the sign flips, kN -> N
@@ -61,43 +46,41 @@ def test_tdms_labview_example_through_a_channel_map(tmp_path, capsys):
     assert meta["channels"]["lumbar_fz"]["code"] == LUMBAR and meta["accel_zeroed_at_rest"] is None
 
 
-def test_tdms_daqmx_raw_data_arrive_scaled(tmp_path, capsys):
+def test_tdms_daqmx_raw_data_arrive_scaled(tmp_path, rigtwin):
     src = NPTDMS_DATA / "raw1.tdms"  # DAQmx raw int16 with a linear scale, 50 kHz, Volts
     channel = {c.name: c for c in read_tdms(src)}["Layer Data/First  Channel"]
     assert channel.fs == 50_000.0 and channel.unit == "Volts"
     raw = TdmsFile.read(src)["Layer Data"]["First  Channel"]
     slope = raw.properties["NI_Scale[1]_Linear_Slope"]
     np.testing.assert_allclose(channel.values, raw.read_data(scaled=False)[0] * slope, rtol=1e-12)
-    code, _, _ = run(capsys, "import", "tdms", src, "--out", tmp_path / "b",
-                     "--map", "First  Channel=10SEAT0000EAVO0P", "--convention", "rig")
-    assert code == 0
+    assert rigtwin("import", "tdms", src, "--out", tmp_path / "b",
+                   "--map", "First  Channel=10SEAT0000EAVO0P", "--convention", "rig").code == 0
     np.testing.assert_array_equal(read_bag(tmp_path / "b").raw.channels["10SEAT0000EAVO0P"],
                                   channel.values)
 
 
-def test_mdf_sample_of_asammdf_through_a_channel_map(real_data, tmp_path, capsys):
+def test_mdf_sample_of_asammdf_through_a_channel_map(real_data, tmp_path, rigtwin):
     src = real_data / "asammdf_samples" / "test_batch.mf4"
     channels = {c.name: c for c in read_mdf(src)}
     assert set(channels) == {"BNXJPMAPAVZXPSX", "XMFJPKJRIVXIQNR", "JIYWKIEOINKVADJ"}
     first = channels["BNXJPMAPAVZXPSX"]
     assert (first.fs, first.t0, first.values.size) == (100.0, 0.0, 1051)
-    code, _, _ = run(capsys, "import", "mdf", src, "--out", tmp_path / "b",
-                     "--map", "BNXJPMAPAVZXPSX=seat_pan_az", "--unit", "BNXJPMAPAVZXPSX=g",
-                     "--accel-zeroed", "no")
-    assert code == 0
+    assert rigtwin("import", "mdf", src, "--out", tmp_path / "b",
+                   "--map", "BNXJPMAPAVZXPSX=seat_pan_az", "--unit", "BNXJPMAPAVZXPSX=g",
+                   "--accel-zeroed", "no").code == 0
     with MDF(src) as mdf:
         truth = mdf.get("BNXJPMAPAVZXPSX").samples.astype(np.float64)
     np.testing.assert_array_equal(read_bag(tmp_path / "b").raw.channels["seat_pan_az"],
                                   -G0 * truth)
 
 
-def test_mdf_with_irregular_time_stamps_is_refused(real_data, tmp_path, capsys):
+def test_mdf_with_irregular_time_stamps_is_refused(real_data, tmp_path, rigtwin):
     src = real_data / "asammdf_samples" / "test_batch_cut_0.mf4"
-    one_line_error(run(capsys, "import", "mdf", src, "--out", tmp_path / "b"), "non-uniform")
+    rigtwin("import", "mdf", src, "--out", tmp_path / "b").assert_one_line_error("non-uniform")
     assert not (tmp_path / "b").exists()
 
 
-def test_mdf_written_by_asammdf_imports_a_j211_drop(tmp_path, capsys):
+def test_mdf_written_by_asammdf_imports_a_j211_drop(tmp_path, rigtwin):
     """An MDF4 as a lab's DAQ would write it (asammdf's writer API, MDF 4.10): J211 channels
     named by their ISO codes, accelerometers zeroed at rest."""
     fs, n = 12_500.0, 1250
@@ -108,24 +91,24 @@ def test_mdf_written_by_asammdf_imports_a_j211_drop(tmp_path, capsys):
         mdf.append([Signal(-6.9 * pulse, t, name=LUMBAR, unit="kN"),
                     Signal(-20.0 * pulse, t, name="11PELV0000H2ACZP", unit="g")])
         mdf.save(src, overwrite=True)
-    one_line_error(run(capsys, "import", "mdf", src, "--out", tmp_path / "b"), "--accel-zeroed")
-    assert run(capsys, "import", "mdf", src, "--out", tmp_path / "b", "--accel-zeroed", "yes")[0] == 0
+    rigtwin("import", "mdf", src, "--out", tmp_path / "b").assert_one_line_error("--accel-zeroed")
+    assert rigtwin("import", "mdf", src, "--out", tmp_path / "b", "--accel-zeroed", "yes").code == 0
     raw = read_bag(tmp_path / "b").raw
     assert raw.fs == fs and raw.t0 == pytest.approx(-0.01, abs=1e-12)
     assert raw.channels["lumbar_fz"].max() == pytest.approx(6900.0, rel=1e-6)
     np.testing.assert_allclose(raw.channels["pelvis_az"], G0 * (1.0 + 20.0 * pulse), rtol=1e-12)
-    code, out, _ = run(capsys, "criteria", tmp_path / "b", "--json")
+    code, out, _ = rigtwin("criteria", tmp_path / "b", "--json")
     lumbar = {c["name"]: c for c in json.loads(out)["criteria"]}["lumbar_compression_peak"]
     assert code == 0 and lumbar["pass"] is False
 
 
-def test_damaged_daq_files_are_one_line_errors(tmp_path, capsys):
+def test_damaged_daq_files_are_one_line_errors(tmp_path, rigtwin):
     bad = tmp_path / "bad.tdms"
     bad.write_bytes(b"TDSm garbage")
-    one_line_error(run(capsys, "import", "tdms", bad, "--out", tmp_path / "b"), "bad.tdms")
+    rigtwin("import", "tdms", bad, "--out", tmp_path / "b").assert_one_line_error("bad.tdms")
     bad_mdf = tmp_path / "bad.mf4"
     bad_mdf.write_bytes(b"MDF     4.10    garbage")
-    one_line_error(run(capsys, "import", "mdf", bad_mdf, "--out", tmp_path / "b"), "bad.mf4")
-    one_line_error(run(capsys, "import", "mdf", tmp_path / "none.mf4", "--out", tmp_path / "b"),
-                   "none.mf4")
+    rigtwin("import", "mdf", bad_mdf, "--out", tmp_path / "b").assert_one_line_error("bad.mf4")
+    rigtwin("import", "mdf", tmp_path / "none.mf4", "--out",
+            tmp_path / "b").assert_one_line_error("none.mf4")
     assert not (tmp_path / "b").exists()
