@@ -189,6 +189,9 @@ def test_compare_report_folder(tmp_path, capsys):
     assert [c["channel"] for c in report["comparison"]["channels"]] == ["head_ax", "head_az"]
     html = (out / "report.html").read_text()
     assert html.count('src="data:image/png;base64,') >= 4
+    # no test events in these bags: rated as given, and the report says so
+    assert report["comparison"]["alignment"]["method"] == "none"
+    assert "not aligned (rated on their own time axes)" in html and "not aligned" in stdout
     # the folder exists now: a second run must refuse, and leave it as it was
     before = sorted(p.name for p in out.iterdir())
     code, _, err = run(capsys, "compare", BAGS / "nbdl-15g-1635", BAGS / "nbdl-15g-1641",

@@ -1,4 +1,5 @@
-"""File I/O cores of rigtwin: channel CSV, ISO-MME (ISO/TS 13499), NBDL data, atomic output."""
+"""File I/O cores of rigtwin: channel CSV, ISO-MME (ISO/TS 13499), TDMS and MDF4 (DAQ files),
+sign conventions (SAE J211 <-> catalogue), NBDL data, atomic output."""
 from rig_nodes.core.io.atomic import (
                      OutputError,
                      OutputExistsError,
@@ -7,6 +8,13 @@ from rig_nodes.core.io.atomic import (
                      atomic_write_text,
                      ensure_new_output,
 )
+from rig_nodes.core.io.conventions import (
+                     ChannelConversion,
+                     ConventionError,
+                     code_sign,
+                     conversion,
+                     conversions,
+)
 from rig_nodes.core.io.csv_io import (
                      CsvFormatError,
                      format_channel_csv,
@@ -14,6 +22,7 @@ from rig_nodes.core.io.csv_io import (
                      snap_sample_rate,
                      write_channel_csv,
 )
+from rig_nodes.core.io.daq import DaqChannel, DaqFormatError, read_mdf, read_tdms, select_channels
 from rig_nodes.core.io.isomme import (
                      ChannelOrigin,
                      IsoMmeChannel,
@@ -31,6 +40,8 @@ from rig_nodes.core.io.isomme import (
 from rig_nodes.core.io.nbdl import NbdlFormatError, load_nbdl, read_nbdl_csv
 
 __all__ = [
+    "ChannelConversion", "ConventionError", "DaqChannel", "DaqFormatError", "code_sign",
+    "conversion", "conversions", "read_mdf", "read_tdms", "select_channels",
     "ChannelOrigin", "CsvFormatError", "IsoMmeChannel", "IsoMmeError", "IsoMmeTest",
     "NbdlFormatError", "OutputError", "OutputExistsError", "atomic_directory",
     "atomic_write_bytes", "atomic_write_text", "channel_origins_to_write_args",

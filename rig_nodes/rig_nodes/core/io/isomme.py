@@ -452,7 +452,9 @@ def to_channelsets(test: IsoMmeTest, catalogue_codes: Mapping[str, str] | None =
     if the file unit cannot be); other channels whose unit is a scaled SI unit are converted to
     it (g -> m/s^2 with G0, kN -> N, mm -> m, ms -> s, ...); angles stay in degrees and unknown
     units stay as they are.  ``si=False`` keeps the file units.  Values are taken with the
-    file's sign convention (ISO/SAE J211 axes), not re-signed to the catalogue's.
+    file's sign convention (ISO/SAE J211 axes), not re-signed to the catalogue's: that is the
+    import's step (:func:`rig_nodes.core.io.recordings.import_isomme`, per channel by
+    :mod:`rig_nodes.core.io.conventions`).
 
     Returns the sets (largest first) and, per channel name, its :class:`ChannelOrigin`.
     """

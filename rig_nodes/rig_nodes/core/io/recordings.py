@@ -26,7 +26,7 @@ from rig_nodes.core.io.conventions import (
 )
 from rig_nodes.core.io.csv_io import read_channel_csv, write_channel_csv
 from rig_nodes.core.io.daq import read_mdf, read_tdms, select_channels
-from rig_nodes.core.io.isomme import read_isomme, to_channelsets, write_isomme
+from rig_nodes.core.io.isomme import ISO_CODE_LENGTH, read_isomme, to_channelsets, write_isomme
 
 ISOMME_KEY = "rigtwin.isomme"  # metadata.yaml custom_data: the ISO-MME headers, for export
 DAQ_KEY = "rigtwin.daq"  # metadata.yaml custom_data: the DAQ channel each channel came from
@@ -161,6 +161,10 @@ def export_isomme(bag: Path, out: Path, said: Conventions | None = None) -> Path
     headers = {n: c["header"] for n, c in channels.items() if n in chset.channels}
     all_codes = {n: codes.get(n) or (CATALOGUE[n].iso_code if n in CATALOGUE else n)
                  for n in chset.channels}
+    uncoded = [n for n, c in all_codes.items() if n not in codes and len(c) != ISO_CODE_LENGTH]
+    if uncoded:
+        raise ValueError(f"no ISO code for channel(s) {', '.join(uncoded)}: ISO-MME names "
+                         "every channel by one")
     stored = json.loads(contents.custom.get(CONVENTIONS_KEY, "{}"))
     polarity: dict[str, int] = {}
     if stored.get("source_convention") == said.convention == SAE_J211:
