@@ -112,3 +112,28 @@ def test_damaged_daq_files_are_one_line_errors(tmp_path, rigtwin):
     rigtwin("import", "mdf", tmp_path / "none.mf4", "--out",
             tmp_path / "b").assert_one_line_error("none.mf4")
     assert not (tmp_path / "b").exists()
+
+
+def test_tdms_with_an_explicit_time_channel(tmp_path, rigtwin):
+    """A TDMS as DIAdem often writes it (here by nptdms's own TdmsWriter): no waveform timing,
+    a time channel in s beside J211 channels named by their ISO codes."""
+    from nptdms import ChannelObject, TdmsWriter
+
+    fs, n = 12_500.0, 1000
+    t = -0.01 + np.arange(n) / fs
+    lumbar = -6.9 * np.where((t > 0) & (t < 0.05), np.sin(np.pi * t / 0.05), 0.0)
+    src = tmp_path / "diadem.tdms"
+    with TdmsWriter(src) as writer:
+        writer.write_segment([ChannelObject("Drop", "Time", t, properties={"unit_string": "s"}),
+                              ChannelObject("Drop", LUMBAR, lumbar,
+                                            properties={"unit_string": "kN"})])
+    rigtwin("import", "tdms", src, "--out", tmp_path / "b").assert_one_line_error(
+        "wf_increment", "--time-channel")
+    rigtwin("import", "tdms", src, "--out", tmp_path / "b", "--time-channel",
+            "Clock").assert_one_line_error("Clock")
+    assert rigtwin("import", "tdms", src, "--out", tmp_path / "b", "--time-channel",
+                   "Time").code == 0
+    raw = read_bag(tmp_path / "b").raw
+    assert list(raw.channels) == ["lumbar_fz"]
+    assert raw.fs == fs and raw.t0 == pytest.approx(-0.01, abs=1e-12)
+    np.testing.assert_array_equal(raw.channels["lumbar_fz"], -1e3 * lumbar)

@@ -22,6 +22,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    metavar="NAME=CODE", help="tdms/mdf: import DAQ channel NAME (or GROUP/NAME) "
                    "as a catalogue id or ISO code; repeatable (default: every channel, each "
                    "named by its code)")
+    p.add_argument("--time-channel", default=None, metavar="NAME",
+                   help="tdms: the channel that holds each group's time axis (s), for files "
+                        "without waveform timing (as DIAdem often writes them)")
     p.add_argument("--unit", action="append", default=[], metavar="NAME=UNIT",
                    help="tdms/mdf: the unit of DAQ channel NAME when the file lacks or misstates it")
 
@@ -31,8 +34,8 @@ def run(args: argparse.Namespace) -> int:
     from rig_nodes.core.io.recordings import import_csv, import_daq, import_isomme
 
     said = conventions_from(args)
-    if args.format in ("csv", "isomme") and (args.channel_map or args.unit):
-        raise ValueError(f"--map and --unit are for tdms and mdf files, not {args.format}")
+    if args.format in ("csv", "isomme") and (args.channel_map or args.unit or args.time_channel):
+        raise ValueError(f"--map, --unit and --time-channel are for DAQ files, not {args.format}")
     if args.format == "csv":
         if said_conventions(args):
             raise ValueError("a channel CSV is rigtwin's own format (catalogue convention); "
@@ -43,7 +46,8 @@ def run(args: argparse.Namespace) -> int:
     else:
         path = import_daq(args.format, args.source, args.out, said,
                           channel_map=parse_assignments(args.channel_map, "--map"),
-                          units=parse_assignments(args.unit, "--unit"))
+                          units=parse_assignments(args.unit, "--unit"),
+                          time_channel=args.time_channel)
     print(f"wrote {path}" + ("" if args.format == "csv" else
                              f" ({said.convention} -> rig convention; {_zeroed_text(said)})"),
           file=sys.stderr)

@@ -44,9 +44,15 @@ def _check_file(path: Path) -> None:
         raise DaqFormatError(f"{path}: no such file" if not path.exists() else f"{path}: not a file")
 
 
-def read_tdms(path: str | os.PathLike[str]) -> list[DaqChannel]:
-    """Every numeric waveform channel of a TDMS file (``wf_increment`` gives the sample interval,
-    ``wf_start_offset`` the time of the first sample, ``unit_string`` the unit)."""
+def read_tdms(path: str | os.PathLike[str], time_channel: str | None = None) -> list[DaqChannel]:
+    """Every numeric waveform channel of a TDMS file.
+
+    A waveform channel (LabVIEW, DAQmx) carries its time base: ``wf_increment`` the sample
+    interval, ``wf_start_offset`` the time of the first sample; ``unit_string`` its unit.  Files
+    with an explicit time channel instead (as DIAdem often writes them) name it with
+    ``time_channel`` (in s, uniform): it is the time base of the other channels of its group and
+    is not imported itself.
+    """
     from nptdms import TdmsFile
 
     path = Path(path)
@@ -55,25 +61,48 @@ def read_tdms(path: str | os.PathLike[str]) -> list[DaqChannel]:
         tdms = TdmsFile.read(path)
     except Exception as err:  # nptdms raises several types for a damaged or foreign file
         raise DaqFormatError(f"{path}: not a readable TDMS file: {_first_line(err)}") from None
+    if time_channel is not None and not any(time_channel in [c.name for c in g.channels()]
+                                            for g in tdms.groups()):
+        raise DaqFormatError(f"{path}: no time channel {time_channel!r} in any group")
     out = []
     for group in tdms.groups():
+        base = _explicit_time_base(group, time_channel, path)
         for channel in group.channels():
             data = channel[:]
-            if len(data) == 0 or not np.issubdtype(np.asarray(data).dtype, np.number):
+            if channel.name == time_channel or len(data) == 0 \
+                    or not np.issubdtype(np.asarray(data).dtype, np.number):
                 continue
             props = channel.properties
             name = f"{group.name}/{channel.name}"
             increment = props.get("wf_increment")
-            if increment is None or not float(increment) > 0:
+            if base is not None:
+                fs, t0 = base
+            elif increment is not None and float(increment) > 0:
+                fs, t0 = snap_sample_rate(1.0 / float(increment)), float(props.get("wf_start_offset", 0.0))
+            else:
                 raise DaqFormatError(f"{path}: channel {name!r} has no sample interval "
-                                     "(wf_increment): not a waveform channel")
-            out.append(DaqChannel(name, props.get("unit_string") or None,
-                                  snap_sample_rate(1.0 / float(increment)),
-                                  float(props.get("wf_start_offset", 0.0)),
+                                     "(wf_increment): name its group's time channel with "
+                                     "--time-channel")
+            out.append(DaqChannel(name, props.get("unit_string") or None, fs, t0,
                                   np.asarray(data, dtype=np.float64)))
     if not out:
         raise DaqFormatError(f"{path}: no numeric waveform channel")
     return out
+
+
+def _explicit_time_base(group, time_channel: str | None, path: Path) -> tuple[float, float] | None:
+    if time_channel is None or time_channel not in [c.name for c in group.channels()]:
+        return None
+    channel = group[time_channel]
+    unit = channel.properties.get("unit_string") or "s"
+    if si_unit(unit)[0] != "s":
+        raise DaqFormatError(f"{path}: time channel {group.name}/{time_channel} is in {unit!r}, "
+                             "not a unit of time")
+    try:
+        return fit_uniform_time_base(np.asarray(channel[:], dtype=np.float64) * si_unit(unit)[1],
+                                     lambda k: f"sample {k}")
+    except ValueError as err:
+        raise DaqFormatError(f"{path}: time channel {group.name}/{time_channel}: {err}") from None
 
 
 def read_mdf(path: str | os.PathLike[str]) -> list[DaqChannel]:

@@ -118,12 +118,18 @@ def import_isomme(src: Path, out: Path, said: Conventions | None = None) -> Path
 
 def import_daq(kind: str, src: Path, out: Path, said: Conventions | None = None, *,
                channel_map: Mapping[str, str] | None = None,
-               units: Mapping[str, str] | None = None) -> Path:
+               units: Mapping[str, str] | None = None, time_channel: str | None = None) -> Path:
     """A TDMS (``kind="tdms"``) or MDF (``kind="mdf"``) file into a bag: the channels that
     ``channel_map`` names (all when it is empty), each with its ISO code, mapped into the
-    catalogue convention like an ISO-MME import."""
+    catalogue convention like an ISO-MME import.  ``time_channel``: a TDMS file's explicit time
+    channel (see :func:`~rig_nodes.core.io.daq.read_tdms`)."""
     said = said or Conventions()
-    channels = (read_tdms if kind == "tdms" else read_mdf)(src)
+    if kind == "tdms":
+        channels = read_tdms(src, time_channel)
+    elif time_channel is not None:
+        raise ValueError("--time-channel is for TDMS files (an MDF file has its master channel)")
+    else:
+        channels = read_mdf(src)
     chset, codes, sources = select_channels(channels, src, channel_map or {}, units or {})
     return _write_imported(out, chset, codes, said, test_id=src.stem, scenario=f"imported-{kind}",
                            source=f"{kind}:{src.name}",
