@@ -61,6 +61,12 @@ def test_demo_as_processes_loses_no_sample(tmp_path, transport):
     comparison = report["comparison"]
     assert comparison["alignment"]["method"] == "events"
     assert len(comparison["channels"]) == len(DROP_RIG_CHANNELS)
+    # the design-value twin against the as-tested bag: the seat strokes further, the structure
+    # below it agrees
+    assert report["overrides"] == ["seat.ea.rate_factor=1.0"] and "design-value twin" in proc.stdout
+    scores = {e["channel"]: e for e in comparison["channels"]}
+    assert scores["seat_stroke"]["peak"]["max"]["rel_error"] > 0.1
+    assert scores["seat_stroke"]["iso18571"]["R"] < scores["subfloor_stroke_front"]["iso18571"]["R"]
     assert "Live comparison with the reference bag" in proc.stdout
     assert (out / "comparison" / "report.html").is_file()
 
