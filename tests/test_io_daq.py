@@ -16,6 +16,7 @@ from msgs_py.bags import read_bag
 from msgs_py.catalogue import G0
 from rig_nodes.core.io.conventions import CONVENTIONS_KEY
 from rig_nodes.core.io.daq import read_mdf, read_tdms
+from rig_nodes.core.io.isomme import read_isomme
 
 NPTDMS_DATA = Path(nptdms.__file__).parent / "test" / "data"
 LUMBAR = "11LUSP0000H2FOZP"
@@ -44,6 +45,12 @@ def test_tdms_labview_example_through_a_channel_map(tmp_path, rigtwin):
     assert contents.raw.fs == 1000.0 and contents.raw.t0 == 0.0
     meta = json.loads(contents.custom[CONVENTIONS_KEY])
     assert meta["channels"]["lumbar_fz"]["code"] == LUMBAR and meta["accel_zeroed_at_rest"] is None
+    # and out again as ISO-MME in J211 signs, under the codes the map gave (SI units)
+    assert rigtwin("export", "isomme", bag, "--out", tmp_path / "iso").code == 0
+    exported = {c.code: c for c in read_isomme(tmp_path / "iso").channels}
+    np.testing.assert_array_equal(exported[LUMBAR].values, 1e3 * truth["Amplitude sweep"][:])
+    assert exported[LUMBAR].unit == "N"
+    np.testing.assert_array_equal(exported["11FEMRLE00H2FOZP"].values, truth["Phase sweep"][:])
 
 
 def test_tdms_daqmx_raw_data_arrive_scaled(tmp_path, rigtwin):

@@ -155,7 +155,8 @@ def export_csv(bag: Path, out: Path) -> Path:
 def export_isomme(bag: Path, out: Path, said: Conventions | None = None) -> Path:
     """A bag's raw channels as an ISO-MME test in ``said.convention`` (SAE J211 by default).
 
-    Codes come from the bag's ISO-MME origin, else the catalogue.  Signs a user gave on import
+    Codes come from the bag's ISO-MME origin, else the code its import recorded, else the
+    catalogue (a channel named by a 16-character code keeps it).  Signs a user gave on import
     are reused (``said.polarity`` adds to them); ``said.accel_zeroed`` defaults to what the
     import stated, so import -> export gives the original file back.
     """
@@ -165,16 +166,17 @@ def export_isomme(bag: Path, out: Path, said: Conventions | None = None) -> Path
     channels = meta.get("channels", {})
     codes = {n: c["code"] for n, c in channels.items() if n in chset.channels}
     headers = {n: c["header"] for n, c in channels.items() if n in chset.channels}
-    all_codes = {n: codes.get(n) or (CATALOGUE[n].iso_code if n in CATALOGUE else n)
-                 for n in chset.channels}
+    stored = json.loads(contents.custom.get(CONVENTIONS_KEY, "{}"))
+    applied_before = stored_conversions(stored)
+    all_codes = {n: codes.get(n) or (applied_before[n].code if n in applied_before else None)
+                 or (CATALOGUE[n].iso_code if n in CATALOGUE else n) for n in chset.channels}
     uncoded = [n for n, c in all_codes.items() if n not in codes and len(c) != ISO_CODE_LENGTH]
     if uncoded:
         raise ValueError(f"no ISO code for channel(s) {', '.join(uncoded)}: ISO-MME names "
                          "every channel by one")
-    stored = json.loads(contents.custom.get(CONVENTIONS_KEY, "{}"))
     polarity: dict[str, int] = {}
     if stored.get("source_convention") == said.convention == SAE_J211:
-        polarity = {n: c.sign for n, c in stored_conversions(stored).items()
+        polarity = {n: c.sign for n, c in applied_before.items()
                     if c.reason.startswith(USER_GIVEN) and n in chset.channels}
     polarity.update(said.polarity)
     zeroed = said.accel_zeroed if said.accel_zeroed is not None \
@@ -184,6 +186,6 @@ def export_isomme(bag: Path, out: Path, said: Conventions | None = None) -> Path
     in_file = ChannelSet(chset.fs, chset.t0,
                          {n: applied[n].to_file(v) for n, v in chset.channels.items()},
                          dict(chset.units))
-    return write_isomme(out, in_file, codes or None, meta.get("test_header"), headers or None,
+    return write_isomme(out, in_file, all_codes, meta.get("test_header"), headers or None,
                         test_name=meta.get("test_name") or contents.test_id or bag.stem,
                         channel_list_header=meta.get("channel_list_header"))
