@@ -257,3 +257,10 @@ def test_align_events_is_refused_without_events(tmp_path, capsys):
         paths.append(tmp_path / f"{name}.csv")
         write_channel_csv(paths[-1], ChannelSet(FS_ANALYTIC, 0.0, {"lumbar_fz": _pulse()}))
     _one_line(*run(capsys, "compare", *paths, "--align", "events")[::2], "impact")
+
+
+def test_command_line_offers_the_alignments_of_the_core():
+    from rig_nodes.cli.verbs.compare import ALIGNMENTS as CLI_ALIGNMENTS
+    from rig_nodes.core.compare.sets import ALIGNMENTS
+
+    assert CLI_ALIGNMENTS == ALIGNMENTS

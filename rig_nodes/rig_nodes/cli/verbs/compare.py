@@ -8,6 +8,8 @@ from rig_nodes.cli.text import format_comparison, print_json
 
 NAME = "compare"
 HELP = "score a test against a reference, channel by channel"
+# core.compare.sets.ALIGNMENTS, spelled out so that building the parser imports no numpy
+# (tests/test_comparison.py checks that they agree)
 ALIGNMENTS = ("none", "events", "threshold")
 
 
