@@ -13,7 +13,6 @@ from msgs_py.channelset import ChannelSet
 from rig_nodes.core.io import (
     IsoMmeError,
     OutputExistsError,
-    channel_origins_to_write_args,
     read_isomme,
     read_isomme_channel,
     to_channelset,
@@ -27,6 +26,11 @@ def isomme_folder(real_data) -> Path:
     return real_data / "isomme_ak3t02si"
 
 CODE = "24NECKUP00P2MOZP"
+
+
+def _write_args(origins) -> tuple[dict, dict]:
+    """write_isomme's codes and channel headers from a read test's channel origins."""
+    return {n: o.code for n, o in origins.items()}, {n: o.header for n, o in origins.items()}
 
 
 @pytest.fixture(scope="module")
@@ -104,7 +108,7 @@ def test_fixture_round_trip_is_lossless(isomme_folder, tmp_path):
     chset, origins = to_channelset(test)
     assert list(chset.channels) == [CODE]  # not a catalogue channel: named by its code
     assert chset.units == {CODE: "Nm"} and origins[CODE].scale == 1.0
-    codes, headers = channel_origins_to_write_args(origins, chset.channels)
+    codes, headers = _write_args(origins)
     out = write_isomme(tmp_path / "AK3T02SI", chset, codes, None, headers,
                        test_name="test", channel_list_header=test.channel_list_header)
     assert sorted(p.relative_to(out).as_posix() for p in out.rglob("*")) == [
@@ -125,7 +129,7 @@ def test_fixture_round_trip_is_lossless(isomme_folder, tmp_path):
     assert "Transducer natural frequency:NOVALUE\n" in text
     # A second generation is byte-identical to the first.
     chset2, origins2 = to_channelset(again)
-    codes2, headers2 = channel_origins_to_write_args(origins2, chset2.channels)
+    codes2, headers2 = _write_args(origins2)
     out2 = write_isomme(tmp_path / "gen2", chset2, codes2, again.header, headers2,
                         test_name="test", channel_list_header=again.channel_list_header)
     for rel in ("test.mme", "Channel/test.chn", "Channel/test.001"):
@@ -135,7 +139,7 @@ def test_fixture_round_trip_is_lossless(isomme_folder, tmp_path):
 def test_changed_data_updates_the_fields_that_describe_it(isomme_folder, tmp_path):
     test = read_isomme(isomme_folder)
     chset, origins = to_channelset(test)
-    codes, headers = channel_origins_to_write_args(origins, chset.channels)
+    codes, headers = _write_args(origins)
     doubled = ChannelSet(chset.fs, chset.t0, {CODE: 2.0 * chset.channels[CODE][::2]},
                          chset.units)
     doubled = ChannelSet(5000.0, chset.t0, doubled.channels, chset.units)
@@ -193,7 +197,7 @@ def test_si_conversion_and_catalogue_names(tmp_path):
     assert origins["head_az"].code == "11HEAD0000H2ACZA" and origins["head_az"].file_unit == "g"
 
     # The SI set written out and read back is bit-identical in SI, with SI unit fields.
-    codes, headers = channel_origins_to_write_args(origins, chset.channels)
+    codes, headers = _write_args(origins)
     out = write_isomme(tmp_path / "si", chset, codes, test.header, headers)
     again = read_isomme(out)
     assert again.header == test.header

@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import os
 import re
-from collections.abc import Iterable, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -492,8 +492,8 @@ def to_channelset(test: IsoMmeTest, catalogue_codes: Mapping[str, str] | None = 
     sets, origins = to_channelsets(test, catalogue_codes, si=si)
     if len(sets) > 1:
         bases = "; ".join(f"{s.fs:g} Hz from {s.t0:g} s x {s.n_samples}" for s in sets)
-        raise IsoMmeError(f"test {test.name}: channels have {len(sets)} different time bases "
-                          f"({bases}); use to_channelsets")
+        raise IsoMmeError(f"test {test.name}: channels on {len(sets)} different time bases "
+                          f"({bases}); a bag stage holds one")
     return sets[0], origins
 
 
@@ -657,13 +657,3 @@ def write_isomme(out_dir: str | os.PathLike[str], chset: ChannelSet,
         for file_name, text in files:
             (channel_dir / file_name).write_bytes(_encode(text))
     return out
-
-
-def channel_origins_to_write_args(origins: Mapping[str, ChannelOrigin],
-                                  names: Iterable[str]) -> tuple[dict[str, str],
-                                                                 dict[str, Header]]:
-    """``(codes, channel_headers)`` for :func:`write_isomme` from :func:`to_channelsets`'
-    origins, restricted to ``names`` (channels without an origin are left out)."""
-    codes = {n: origins[n].code for n in names if n in origins}
-    headers = {n: origins[n].header for n in names if n in origins}
-    return codes, headers

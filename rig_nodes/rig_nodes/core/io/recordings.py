@@ -26,7 +26,7 @@ from rig_nodes.core.io.conventions import (
 )
 from rig_nodes.core.io.csv_io import read_channel_csv, write_channel_csv
 from rig_nodes.core.io.daq import read_mdf, read_tdms, select_channels
-from rig_nodes.core.io.isomme import ISO_CODE_LENGTH, read_isomme, to_channelsets, write_isomme
+from rig_nodes.core.io.isomme import ISO_CODE_LENGTH, read_isomme, to_channelset, write_isomme
 
 ISOMME_KEY = "rigtwin.isomme"  # metadata.yaml custom_data: the ISO-MME headers, for export
 DAQ_KEY = "rigtwin.daq"  # metadata.yaml custom_data: the DAQ channel each channel came from
@@ -102,12 +102,7 @@ def import_isomme(src: Path, out: Path, said: Conventions | None = None) -> Path
     default) into the catalogue's by its channel code."""
     said = said or Conventions()
     test = read_isomme(src)
-    groups, origins = to_channelsets(test)
-    if len(groups) != 1:
-        rates = sorted({g.fs for g in groups})
-        raise ValueError(f"{src}: channels on {len(groups)} different time bases (fs {rates}); "
-                         "a bag stage holds one")
-    chset = groups[0]
+    chset, origins = to_channelset(test)
     meta = {"test_name": test.name, "test_header": test.header,
             "channel_list_header": test.channel_list_header,
             "channels": {n: {"code": o.code, "header": o.header} for n, o in origins.items()}}
