@@ -19,7 +19,7 @@ from msgs_py.messages import comparison_report, event_name
 from msgs_py.ros.messages import live
 from msgs_py.ros.runtime import LATCHED_QOS, GapReporter, run_node, stop_soon
 from msgs_py.ros.streams import subscribe_stream
-from rig_nodes.core.compare.sets import SetComparison, channel_score_fields, compare_sets
+from rig_nodes.core.compare.sets import SetComparison, compare_sets
 
 
 class _Side(StreamAssembly):
@@ -113,10 +113,8 @@ class ComparatorNode(Node):
 
     def _publish(self, comparison: SetComparison, final: bool) -> None:
         res = comparison.result
-        lag = res["alignment"]["lag_s"]
-        scores = [{**channel_score_fields(entry), "lag": lag} for entry in res["channels"]]
         self.pub.publish(comparison_report(
-            live, scores, self.get_clock().now().nanoseconds, self.sides["test"].test_id,
+            live, comparison.channel_scores(), self.get_clock().now().nanoseconds, self.sides["test"].test_id,
             self.sides["reference"].test_id, final, res["t0_s"] + res["n_samples"] / res["fs_hz"]))
 
     def on_timer(self) -> None:

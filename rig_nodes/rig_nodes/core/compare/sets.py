@@ -3,12 +3,13 @@ grid, and every metric per channel. One function serves the comparator node and
 `rigtwin compare`, so live and offline give the same numbers."""
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from msgs_py.channelset import ChannelSet
 from rig_nodes.core.compare import ComparisonError, align_by_threshold, common_grid, compare_channel
+from rig_nodes.core.compare.channel import ChannelComparison
 
 # channels that see the impact first and cleanest: the threshold alignment is measured on these
 ALIGNMENT_CHANNELS = ("carriage_az", "floor_az", "seat_pan_az", "pelvis_az", "lumbar_fz")
@@ -20,6 +21,13 @@ class SetComparison:
     result: dict  # JSON-ready: alignment, fs_hz, t0_s, channels[...]
     reference: ChannelSet  # both on the common, aligned grid the scores were computed on
     test: ChannelSet
+    # per paired channel its scores, None where the comparison is undefined (result says why)
+    scores: dict[str, ChannelComparison | None] = field(default_factory=dict)
+
+    def channel_scores(self) -> list[dict]:
+        """The fields of a ChannelScore message per channel, lag included."""
+        lag = self.result["alignment"]["lag_s"]
+        return [{**channel_score_fields(name, scores), "lag": lag} for name, scores in self.scores.items()]
 
 
 def paired_channels(reference: ChannelSet, test: ChannelSet,
@@ -98,7 +106,7 @@ def compare_sets(reference: ChannelSet, test: ChannelSet, channels: list[str] | 
     fs = max(reference.fs, test.fs)
     alignment = alignment_lag(reference, test, names, align, events=events, max_lag_s=max_lag_s)
     lag = alignment["lag_s"]
-    grid_ref, grid_test, entries = {}, {}, []
+    grid_ref, grid_test, entries, all_scores = {}, {}, [], {}
     t = None
     for name in names:
         t, r, s = common_grid(reference.channels[name], reference.fs, reference.t0,
@@ -107,30 +115,29 @@ def compare_sets(reference: ChannelSet, test: ChannelSet, channels: list[str] | 
     t0 = float(t[0])
     for name in names:
         try:
-            scores = compare_channel(grid_ref[name], grid_test[name], fs, t0=t0).to_dict()
-            entries.append({"channel": name, **scores})
+            scores = all_scores[name] = compare_channel(grid_ref[name], grid_test[name], fs, t0=t0)
+            entries.append({"channel": name, **scores.to_dict()})
         except ComparisonError as err:
             if channels and len(channels) == 1:
                 raise ComparisonError(f"{name}: {err}") from None
+            all_scores[name] = None
             entries.append({"channel": name, "error": str(err)})
     result = {"alignment": alignment, "fs_hz": float(fs), "t0_s": t0, "n_samples": int(len(t)), "channels": entries}
     units_ref = {n: reference.units.get(n, "") for n in names}
     return SetComparison(result, ChannelSet(fs, t0, grid_ref, units_ref),
-                         ChannelSet(fs, t0, grid_test, dict(units_ref)))
+                         ChannelSet(fs, t0, grid_test, dict(units_ref)), all_scores)
 
 
-def channel_score_fields(entry: dict) -> dict:
-    """The flat fields of a ChannelScore message from one channel entry (NaN where undefined)."""
-    if "error" in entry:
-        return {"channel_id": entry["channel"], "iso_grade": "undefined"}
-    iso, sg, ru, wl, pk = (entry["iso18571"], entry["sprague_geers"], entry["russell"],
-                           entry["wavelet"], entry["peak"])
-    return {"channel_id": entry["channel"], "iso_r": iso["R"], "iso_z": iso["Z"],
-            "iso_ep": iso["EP"], "iso_em": iso["EM"], "iso_es": iso["ES"],
-            "iso_grade": iso["grade"], "sprague_geers_m": sg["M"], "sprague_geers_p": sg["P"],
-            "sprague_geers_c": sg["C"], "russell_m": ru["M"], "russell_p": ru["P"],
-            "russell_c": ru["C"], "wavelet_score": _num(wl["weighted_correlation"]),
-            "whole_correlation": _num(wl["signal_correlation"]),
+def channel_score_fields(channel: str, scores: ChannelComparison | None) -> dict:
+    """The flat fields of a ChannelScore message from one channel's scores (NaN where undefined;
+    no scores: grade "undefined")."""
+    if scores is None:
+        return {"channel_id": channel, "iso_grade": "undefined"}
+    iso, sg, ru, wl, pk = scores.iso18571, scores.sprague_geers, scores.russell, scores.wavelet, scores.peak
+    return {"channel_id": channel, "iso_r": iso.R, "iso_z": iso.Z, "iso_ep": iso.EP, "iso_em": iso.EM,
+            "iso_es": iso.ES, "iso_grade": iso.grade, "sprague_geers_m": sg.M, "sprague_geers_p": sg.P,
+            "sprague_geers_c": sg.C, "russell_m": ru.M, "russell_p": ru.P, "russell_c": ru.C,
+            "wavelet_score": _num(wl.weighted_correlation), "whole_correlation": _num(wl.signal_correlation),
             "reference_peak": _num(pk["max"]["reference"]), "test_peak": _num(pk["max"]["test"])}
 
 
