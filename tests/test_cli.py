@@ -58,7 +58,7 @@ def test_simulate_csv_writes_raw_channels_and_report(sim_csv):
 
 def test_simulate_mcap_bag_opens_with_rosbags(tmp_path, capsys):
     code, out, _ = run(capsys, "simulate", "drop-3m05", "--out", tmp_path / "m",
-                       "--set", "drop.height_m=2.0")
+                       "--set", "base.height_m=2.0")
     assert code == 0
     bag = read_bag(tmp_path / "m" / "drop-3m05")
     assert set(bag.raw.channels) == set(DROP_RIG_CHANNELS)
@@ -118,10 +118,10 @@ def test_missing_file(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("override,key", [
-    ("atd.mass_kg=-74", "atd.mass_kg"),
+    ("bodies.pelvis.mass_kg=-74", "bodies.pelvis.mass_kg"),
     ("no.such.key=1", "no.such.key"),
-    ("seat.ea.stroke_m=0", "seat.ea.stroke_m"),
-    ("drop.height_m=tall", "drop.height_m"),
+    ("elements.seat_ea.densification_onset_m=0", "elements.seat_ea.densification_onset_m"),
+    ("base.height_m=tall", "base.height_m"),
 ])
 def test_simulate_rejects_bad_override(tmp_path, capsys, override, key):
     code, _, err = run(capsys, "simulate", "drop-3m05", "--set", override, "--out", tmp_path / "o")

@@ -6,6 +6,7 @@ import dataclasses
 import pytest
 import yaml
 
+from msgs_py.catalogue import CATALOGUE
 from sim_nodes.solver.scenario import Scenario, ScenarioError, list_scenarios, load_scenario
 
 
@@ -14,14 +15,18 @@ def test_shipped_scenario_loads_with_published_values():
     s = load_scenario("drop-3m05")
     assert isinstance(s, Scenario)
     assert s.name == "drop-3m05"
-    assert s.get("drop.height_m") == 3.05
-    assert s["atd.mass_kg"] == 74.0
-    assert s.get("seat.ea.stroke_m") == 0.130
-    assert s.get("seat.ea.plateau_n") == 11000.0
-    assert s.get("subfloor.columns.plateau_n") == 5500.0
+    assert s.get("base.height_m") == 3.05
+    assert s.get("elements.seat_ea.densification_onset_m") == 0.130
+    assert s.get("elements.seat_ea.plateau_n") == 11000.0
+    assert s.get("elements.column_fl.plateau_n") == 5500.0
     assert s.get("record.fs_hz") == 12500.0
-    upper_body = s.get("atd.upper_torso_kg") + s.get("atd.head_kg")
+    upper_body = s.get("bodies.torso.mass_kg") + s.get("bodies.head.mass_kg")
     assert 35.0 <= upper_body <= 40.0
+
+
+# keys that say what connects to what, not values
+STRUCTURE = {"name", "description", "family", "motion", "law", "from", "to", "form", "shape",
+             "material", "seat_body"}
 
 
 def test_every_shipped_parameter_says_where_it_comes_from():
@@ -29,10 +34,12 @@ def test_every_shipped_parameter_says_where_it_comes_from():
     for name in list_scenarios():
         for line in (SCENARIO_DIR / f"{name}.yaml").read_text().splitlines():
             body = line.split("#", 1)[0]
-            if ":" in body and not body.rstrip().endswith(":") and not body.startswith(
-                    ("name", "description")):
+            key = body.strip().split(":", 1)[0]
+            if ":" in body and not body.rstrip().endswith(":") and key not in STRUCTURE:
+                if body.strip().startswith(tuple(f"{c}:" for c in CATALOGUE)):
+                    continue  # a sensor binding
                 assert any(tag in line for tag in ("# published:", "# calibrated:",
-                                                   "# assumed:")), line
+                                                   "# assumed:", "# measured:")), line
 
 
 def test_scenario_is_frozen_and_round_trips(tmp_path):
@@ -40,42 +47,52 @@ def test_scenario_is_frozen_and_round_trips(tmp_path):
     with pytest.raises(dataclasses.FrozenInstanceError):
         s.name = "other"  # type: ignore[misc]
     with pytest.raises(TypeError):
-        s.params["drop"]["height_m"] = 1.0  # type: ignore[index]
+        s.params["base"]["height_m"] = 1.0  # type: ignore[index]
     path = tmp_path / "copy.yaml"
     path.write_text(yaml.safe_dump(s.to_dict()))
     assert load_scenario(str(path)).to_dict() == s.to_dict()
 
 
 def test_overrides_apply_and_are_typed():
-    s = load_scenario("drop-3m05", ["seat.ea.plateau_n=12000", "drop.height_m=1e0",
-                                    "cushion.prony.tau_s=[0.003, 0.06]", "daq.enabled=true",
-                                    "record.substeps=8"])
-    assert s.get("seat.ea.plateau_n") == 12000.0
-    assert s.get("drop.height_m") == 1.0
-    assert s.get("cushion.prony.tau_s") == (0.003, 0.06)
+    ea = "elements.seat_ea.plateau_n"
+    s = load_scenario("drop-3m05", [f"{ea}=12000", "base.height_m=1e0",
+                                    "elements.cushion.prony_tau_s=[0.003, 0.06]",
+                                    "daq.enabled=true", "record.substeps=8"])
+    assert s.get(ea) == 12000.0
+    assert s.get("base.height_m") == 1.0
+    assert s.get("elements.cushion.prony_tau_s") == (0.003, 0.06)
     assert s.get("daq.enabled") is True
     assert s.get("record.substeps") == 8
-    assert load_scenario("drop-3m05").get("seat.ea.plateau_n") == 11000.0  # base untouched
-    assert s.with_overrides(["seat.ea.plateau_n=11500"]).get("seat.ea.plateau_n") == 11500.0
+    assert load_scenario("drop-3m05").get(ea) == 11000.0  # base untouched
+    assert s.with_overrides([f"{ea}=11500"]).get(ea) == 11500.0
+    assert s.rig.element("seat_ea").params["plateau_n"] == 12000.0
 
 
+E = "elements."
 @pytest.mark.parametrize("overrides, names", [
-    (["seat.ea.plateau_nn=1"], "seat.ea.plateau_nn"),  # unknown key
-    (["seat.ea=1"], "seat.ea"),  # a section, not a parameter
-    (["seat.ea.plateau_n"], "seat.ea.plateau_n"),  # malformed: no '='
-    (["seat.ea.plateau_n=soft"], "seat.ea.plateau_n"),  # non-numeric
-    (["atd.mass_kg=0"], "atd.mass_kg"),
-    (["seat.bucket_mass_kg=-2"], "seat.bucket_mass_kg"),
-    (["seat.ea.stroke_m=0"], "seat.ea.stroke_m"),
-    (["atd.lumbar.stiffness_npm=0"], "atd.lumbar.stiffness_npm"),
-    (["atd.lumbar.damping_nspm=-1"], "atd.lumbar.damping_nspm"),
-    (["seat.shoulder_belt.slack_m=-0.01"], "seat.shoulder_belt.slack_m"),  # would pre-load it
-    (["drop.height_m=-0.1"], "drop.height_m"),
-    (["subfloor.columns.densification_fraction=1.2"], "subfloor.columns.densification_fraction"),
-    (["cushion.prony.g_inf=0.5"], "cushion.prony"),  # weights no longer sum to 1
-    (["cushion.prony.tau_s=[0.002, 0]"], "cushion.prony.tau_s"),
-    (["cushion.prony.tau_s=[0.002]"], "cushion.prony"),
-    (["atd.upper_torso_kg=70"], "atd.mass_kg"),  # no pelvis mass left
+    ([E + "seat_ea.plateau_nn=1"], E + "seat_ea.plateau_nn"),  # unknown key
+    ([E + "seat_ea=1"], E + "seat_ea"),  # a section, not a parameter
+    ([E + "seat_ea.plateau_n"], E + "seat_ea.plateau_n"),  # malformed: no '='
+    ([E + "seat_ea.plateau_n=soft"], E + "seat_ea.plateau_n"),  # non-numeric
+    (["bodies.pelvis.mass_kg=0"], "bodies.pelvis.mass_kg"),
+    (["bodies.bucket.mass_kg=-2"], "bodies.bucket.mass_kg"),
+    ([E + "seat_ea.densification_onset_m=0"], E + "seat_ea.densification_onset_m"),
+    ([E + "lumbar.damping_nspm=-1"], E + "lumbar.damping_nspm"),
+    ([E + "shoulder_belt.slack_m=-0.01"], E + "shoulder_belt.slack_m"),  # would pre-load it
+    ([E + "shoulder_belt.pretension_n=50"], E + "shoulder_belt.pretension_n"),  # slack and tight
+    (["base.height_m=-0.1"], "base.height_m"),
+    (["base.motion=fly"], "base.motion"),
+    ([E + "cushion.g_inf=0.5"], E + "cushion.g_inf"),  # weights no longer sum to 1
+    ([E + "cushion.prony_tau_s=[0.002, 0]"], E + "cushion.prony_tau_s"),
+    ([E + "cushion.prony_tau_s=[0.002]"], E + "cushion.prony_weights"),
+    ([E + "cushion.strain_cap=1.2"], E + "cushion.strain_cap"),
+    ([E + "seat_ea.peak_n=9000"], E + "seat_ea.peak_n"),  # below the plateau
+    ([E + "lumbar.law=glue"], E + "lumbar.law"),
+    ([E + "lumbar.to=nobody"], E + "lumbar.to"),  # missing body
+    ([E + "lumbar.to=pelvis"], E + "lumbar"),  # connects a body to itself
+    ([E + "neck.to=pelvis"], "bodies.head"),  # the head is then connected to nothing
+    (["sensors.lumbar_fz.quantity=stroke"], "sensors.lumbar_fz.quantity"),
+    (["sensors.chest_az.body=spleen"], "sensors.chest_az.body"),
     (["record.substeps=2.5"], "record.substeps"),
     (["daq.enabled=3"], "daq.enabled"),
 ])
@@ -92,13 +109,18 @@ def test_unknown_scenario_and_unknown_file_key(tmp_path):
     with pytest.raises(ScenarioError, match="unknown scenario 'nope'"):
         load_scenario("nope")
     data = load_scenario("drop-3m05").to_dict()
-    data["seat"]["colour"] = "red"
+    data["elements"]["seat_ea"]["colour"] = "red"
     path = tmp_path / "bad.yaml"
     path.write_text(yaml.safe_dump(data))
-    with pytest.raises(ScenarioError, match="unknown key 'seat.colour'"):
+    with pytest.raises(ScenarioError, match="unknown key 'elements.seat_ea.colour'"):
         load_scenario(str(path))
-    del data["seat"]["colour"]
-    del data["atd"]["lumbar"]
+    del data["elements"]["seat_ea"]["colour"]
+    del data["elements"]["lumbar"]["stiffness_npm"]
     path.write_text(yaml.safe_dump(data))
-    with pytest.raises(ScenarioError, match="missing key 'atd.lumbar'"):
+    with pytest.raises(ScenarioError, match="missing key 'elements.lumbar.stiffness_npm'"):
+        load_scenario(str(path))
+    data["sensors"]["spleen_az"] = {"body": "torso"}
+    del data["elements"]["lumbar"]
+    path.write_text(yaml.safe_dump(data))
+    with pytest.raises(ScenarioError):
         load_scenario(str(path))

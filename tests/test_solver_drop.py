@@ -10,7 +10,7 @@ from msgs_py.catalogue import CATALOGUE, DROP_RIG_CHANNELS, G0
 from rig_nodes.core.calibration import bottoming_miss, double_peak_miss
 from sim_nodes.solver import load_scenario, simulate
 from sim_nodes.solver.daq import acquire, sensor_models
-from sim_nodes.solver.model import LUMBAR, SHOULDER_BELT, integrate
+from sim_nodes.solver.model import integrate
 
 
 @pytest.fixture(scope="module")
@@ -46,12 +46,15 @@ def test_channel_set_layout_and_conventions(nominal):
     assert ch.channels["subfloor_stroke_front"][-1] > 0.05
 
 
-def test_energy_balance_within_one_percent(nominal):
+def test_energy_balance_at_every_sample(nominal):
     e = nominal.energy
-    mass = sum(nominal.raw.model.mass[[0, 1, 3, 4, 5, 6, 7, 8, 9]])
+    topo = nominal.raw.model.topology
+    mass = float(nominal.raw.model.mass @ topo.translational)
+    assert mass == pytest.approx(74.0 + 12.0 + 54.383 + 6.2651 + 2.0)
     assert e.released == pytest.approx(mass * G0 * 3.05)
     assert e.potential[0] + e.kinetic[0] == pytest.approx(e.released, rel=1e-9)
-    assert np.abs(e.balance_error).max() < 0.01
+    assert np.abs(e.balance_error).max() < 1e-9  # the leapfrog's discrete balance
+    assert np.abs(e.balance_error_plain).max() < 0.01  # with ½mv²: its O(h²) term
     # the energy really went somewhere: most of it is dissipated by the absorbers at the end
     absorbed = e.dissipated["subfloor"][-1] + e.dissipated["seat_ea"][-1]
     assert absorbed > 0.6 * e.released
@@ -60,9 +63,10 @@ def test_energy_balance_within_one_percent(nominal):
 
 def test_subfloor_energy_is_plateau_times_crush(nominal):
     raw = nominal.raw
-    columns = raw.model.crush[:4]
+    index = [raw.element(f"column_{c}") for c in ("fl", "fr", "rl", "rr")]
+    columns = raw.model.variants[0].params[index]
     dissipated = nominal.energy.dissipated["subfloor"][-1]
-    sets = raw.plastic[-1, :4]
+    sets = raw.plastic[-1, index]
     low = sum(c[2] * s for c, s in zip(columns, sets, strict=True))  # static plateau x crush
     high = sum(c[1] * c[4] * s + c[9] * s ** 2 for c, s in zip(columns, sets, strict=True))  # peak, rate, rise
     assert low < dissipated < high
@@ -99,22 +103,23 @@ def test_daq_offset_quantisation_and_clipping():
 def test_halving_the_step_changes_the_lumbar_peak_by_less_than_half_a_percent():
     scenario = load_scenario("drop-3m05")
     n = scenario.get("record.substeps")
-    coarse = integrate(scenario, substeps=n).force[:, LUMBAR].max()
-    fine = integrate(scenario, substeps=2 * n).force[:, LUMBAR].max()
+    coarse = integrate(scenario, substeps=n).sensors[:, 6].max()
+    fine = integrate(scenario, substeps=2 * n).sensors[:, 6].max()
     assert abs(coarse - fine) / fine < 0.005
 
 
 def test_shoulder_belt_only_pulls_and_relieves_the_lumbar_spine(nominal):
     raw = nominal.raw
-    slack = nominal.raw.model.belt_slack_m
-    belt, stretch = raw.force[:, SHOULDER_BELT], raw.delta[:, SHOULDER_BELT]
+    belt_index, lumbar = raw.element("shoulder_belt"), raw.element("lumbar")
+    slack = load_scenario("drop-3m05").get("elements.shoulder_belt.slack_m")
+    belt, stretch = raw.force[:, belt_index], raw.delta[:, belt_index]
     assert belt.min() >= 0.0
     assert np.all(belt[stretch <= slack] == 0.0)  # slack straps carry nothing
     assert belt.max() > 0.0
     # without the straps the whole upper-body deceleration goes through the lumbar load cell
-    loose = integrate(load_scenario("drop-3m05", ["seat.shoulder_belt.slack_m=1.0"]))
-    assert loose.force[:, SHOULDER_BELT].max() == 0.0
-    assert loose.force[:, LUMBAR].max() > 1.05 * raw.force[:, LUMBAR].max()
+    loose = integrate(load_scenario("drop-3m05", ["elements.shoulder_belt.slack_m=1.0"]))
+    assert loose.force[:, belt_index].max() == 0.0
+    assert loose.force[:, lumbar].max() > 1.05 * raw.force[:, lumbar].max()
 
 
 def test_calibration_grades_the_double_peak_and_column_bottoming(nominal):
@@ -129,28 +134,31 @@ def test_calibration_grades_the_double_peak_and_column_bottoming(nominal):
     assert single > low_second > 0.0  # a smaller second peak is closer than none
     assert double_peak_miss(bump(0.03, 1.0) + bump(0.05, 0.8) + bump(0.07, 0.8)) > 0.0
     assert bottoming_miss(nominal.raw) == 0.0
-    bottomed = integrate(load_scenario("drop-3m05", ["subfloor.columns.rate_factor=1.0",
-                                                    "subfloor.columns.plateau_rise_n=0"]))
-    assert bottomed.plastic[-1, :4].max() > 0.130  # past the densification onset
+    columns = [f"elements.column_{c}" for c in ("fl", "fr", "rl", "rr")]
+    bottomed = integrate(load_scenario("drop-3m05", [f"{c}.rate_factor=1.0" for c in columns]
+                                       + [f"{c}.plateau_rise_n=0" for c in columns]))
+    assert bottomed.plastic[-1, [bottomed.element(c.split(".")[1]) for c in columns]].max() > 0.130
     assert bottoming_miss(bottomed) > 1.0
 
 
 def test_physical_plausibility_of_the_calibrated_masses():
     s = load_scenario("drop-3m05")
-    total = (s.get("carriage.mass_kg") + s.get("floor.mass_kg") + s.get("seat.bucket_mass_kg")
-             + s.get("seat.pan_mass_kg") + s.get("atd.mass_kg"))
-    assert 110.0 <= total <= 150.0
-    assert 35.0 <= s.get("atd.upper_torso_kg") + s.get("atd.head_kg") <= 40.0
+    mass = {b.name: b.mass_kg for b in s.rig.bodies}
+    atd = ("flesh", "pelvis", "torso", "head", "legs")
+    assert sum(mass[b] for b in atd) == pytest.approx(74.0)  # published Hybrid II
+    assert 110.0 <= sum(mass.values()) <= 150.0
+    assert 35.0 <= mass["torso"] + mass["head"] <= 40.0
 
 
 def test_short_drop_is_held_until_release_and_stiffer_absorber_strokes_less():
-    short = simulate(load_scenario("drop-3m05", ["drop.height_m=0.005"]))
+    short = simulate(load_scenario("drop-3m05", ["base.height_m=0.005"]))
     ch = short.channels
     held = ch.time < short.events["release"] - 1e-4
     np.testing.assert_allclose(ch.channels["carriage_az"][held], G0)  # hanging: reads +1 g
     assert short.impact_speed_mps == pytest.approx(math.sqrt(2 * G0 * 0.005), rel=0.02)
     base = load_scenario("drop-3m05")
-    stiff = simulate(base.with_overrides(["seat.ea.plateau_n=14000", "seat.ea.peak_n=16000"]))
+    stiff = simulate(base.with_overrides(["elements.seat_ea.plateau_n=14000",
+                                          "elements.seat_ea.peak_n=16000"]))
     nominal = simulate(base)
     stroke = "seat_stroke"
     assert stiff.channels.channels[stroke].max() < 0.9 * nominal.channels.channels[stroke].max()

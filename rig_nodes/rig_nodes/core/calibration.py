@@ -23,7 +23,7 @@ from scipy.signal import find_peaks
 
 from rig_nodes.core.drop_figures import PUBLISHED_DROP_TEST, drop_figures
 from sim_nodes.solver import elements as el
-from sim_nodes.solver.model import COLUMNS, CRUSH_ELEMENTS, LUMBAR, RawResult
+from sim_nodes.solver.model import RawResult
 from sim_nodes.solver.scenario import Scenario, ScenarioError, load_scenario
 from sim_nodes.solver.simulate import SimResult, simulate
 
@@ -48,27 +48,36 @@ class Parameter:
     log: bool = False
 
 
+COLUMNS = ("column_fl", "column_fr", "column_rl", "column_rr")
+ATD_MASS_KG = 74.0  # published: the pelvis takes what the other segments leave of it
+ATD_OTHER_PATHS = ("bodies.head.mass_kg", "bodies.legs.mass_kg", "bodies.flesh.mass_kg")
+
 CALIBRATED = (
-    Parameter("atd.upper_torso_kg", 30.5, 35.5),  # 35-40 kg above the lumbar load cell with head
-    Parameter("atd.lumbar.stiffness_npm", 2.0e5, 3.0e6, log=True),
-    Parameter("atd.lumbar.damping_nspm", 500.0, 1.0e4, log=True),
-    Parameter("cushion.thickness_m", 0.051, 0.114),  # the published foam range
-    Parameter("cushion.elastic.exponential_a_n", 100.0, 5000.0, log=True),
-    Parameter("cushion.elastic.exponential_b_per_m", 10.0, 100.0),
-    Parameter("cushion.elastic.densification_n", 100.0, 1.0e4, log=True),
-    Parameter("cushion.prony.g_inf", 0.2, 0.8),
-    Parameter("seat.bucket_mass_kg", 6.0, 15.0),
-    Parameter("seat.ea.peak_n", 11500.0, 16000.0),
-    Parameter("seat.ea.peak_decay_m", 0.001, 0.02, log=True),
-    Parameter("seat.ea.rate_factor", 1.05, 1.25),
-    Parameter("seat.shoulder_belt.stiffness_npm", 1.0e3, 6.0e4, log=True),
-    Parameter("seat.shoulder_belt.slack_m", 0.0, 0.05),
-    Parameter("subfloor.columns.peak_n", 5600.0, 9000.0),
-    Parameter("subfloor.columns.rate_factor", 1.05, 1.2),
-    Parameter("subfloor.columns.plateau_rise_n", 0.0, 1100.0),  # "slight": at most 20 %
-    Parameter("floor.seat_x_m", -0.05, 0.06),
-    Parameter("floor.mass_kg", 20.0, 55.0),  # whole drop mass stays within 110-150 kg
+    Parameter("bodies.torso.mass_kg", 30.5, 35.5),  # 35-40 kg above the lumbar load cell with head
+    Parameter("elements.lumbar.stiffness_npm", 2.0e5, 3.0e6, log=True),
+    Parameter("elements.lumbar.damping_nspm", 500.0, 1.0e4, log=True),
+    Parameter("elements.cushion.thickness_m", 0.051, 0.114),  # the published foam range
+    Parameter("elements.cushion.exponential_a_n", 100.0, 5000.0, log=True),
+    Parameter("elements.cushion.exponential_b_per_m", 10.0, 100.0),
+    Parameter("elements.cushion.densification_n", 100.0, 1.0e4, log=True),
+    Parameter("elements.cushion.g_inf", 0.2, 0.8),
+    Parameter("bodies.bucket.mass_kg", 6.0, 15.0),
+    Parameter("elements.seat_ea.peak_n", 11500.0, 16000.0),
+    Parameter("elements.seat_ea.peak_decay_m", 0.001, 0.02, log=True),
+    Parameter("elements.seat_ea.rate_factor", 1.05, 1.25),
+    Parameter("elements.shoulder_belt.stiffness_npm", 1.0e3, 6.0e4, log=True),
+    Parameter("elements.shoulder_belt.slack_m", 0.0, 0.05),
+    Parameter("elements.column_*.peak_n", 5600.0, 9000.0),
+    Parameter("elements.column_*.rate_factor", 1.05, 1.2),
+    Parameter("elements.column_*.plateau_rise_n", 0.0, 1100.0),  # "slight": at most 20 %
+    Parameter("elements.seat_ea.from_x_m", -0.05, 0.06),
+    Parameter("bodies.floor.mass_kg", 20.0, 55.0),  # whole drop mass stays within 110-150 kg
 )
+
+
+def _paths(path: str) -> list[str]:
+    """A parameter shared by the four columns is written once as ``column_*``."""
+    return [path.replace("column_*", c) for c in COLUMNS] if "column_*" in path else [path]
 
 
 def overrides_for(x: np.ndarray, base: Scenario) -> list[str]:
@@ -76,11 +85,17 @@ def overrides_for(x: np.ndarray, base: Scenario) -> list[str]:
     out = []
     for value, parameter in zip(x, CALIBRATED, strict=True):
         real = math.exp(value) if parameter.log else float(value)
-        out.append(f"{parameter.path}={real!r}")
-        if parameter.path == "cushion.prony.g_inf":
-            weights = np.asarray(base.get("cushion.prony.weights"), dtype=float)
+        out.extend(f"{path}={real!r}" for path in _paths(parameter.path))
+        if parameter.path == "elements.cushion.g_inf":
+            weights = np.asarray(base.get("elements.cushion.prony_weights"), dtype=float)
             scaled = weights / weights.sum() * (1.0 - real)
-            out.append("cushion.prony.weights=[" + ", ".join(repr(float(w)) for w in scaled) + "]")
+            out.append("elements.cushion.prony_weights=["
+                       + ", ".join(repr(float(w)) for w in scaled) + "]")
+        if parameter.path == "elements.seat_ea.from_x_m":
+            out.append(f"sensors.floor_az.x_m={real!r}")  # the floor accelerometer at the seat
+        if parameter.path == "bodies.torso.mass_kg":
+            pelvis = ATD_MASS_KG - real - sum(base.get(p) for p in ATD_OTHER_PATHS)
+            out.append(f"bodies.pelvis.mass_kg={pelvis!r}")
     return out
 
 
@@ -128,18 +143,20 @@ def bottoming_miss(raw: RawResult) -> float:
     """
     miss = 0.0
     for column in COLUMNS:
-        p = raw.model.crush[CRUSH_ELEMENTS.index(column)]
+        k = raw.element(column)
+        p = raw.model.variants[raw.variant].params[k]
         highest = p[el.CRUSH_FORCE_SCALE] * p[el.CRUSH_RATE_FACTOR] * max(
             p[el.CRUSH_PEAK], p[el.CRUSH_PLATEAU]
             + p[el.CRUSH_PLATEAU_SLOPE] * p[el.CRUSH_DENSIFICATION_ONSET])
-        excess = float(raw.force[:, column].max()) - highest
+        excess = float(raw.force[:, k].max()) - highest
         miss += (max(excess, 0.0) / BOTTOMING_FORCE_SCALE_N) ** 2
     return miss
 
 
 def objective(result: SimResult) -> float:
     """What the search minimises: the sum of the three misses above."""
-    return misfit(drop_figures(result.channels).to_dict()) + double_peak_miss(result.raw.force[:, LUMBAR]) \
+    lumbar = result.raw.force[:, result.raw.element("lumbar")]
+    return misfit(drop_figures(result.channels).to_dict()) + double_peak_miss(lumbar) \
         + bottoming_miss(result.raw)
 
 

@@ -1,96 +1,208 @@
 # Drop test of a crashworthy helicopter seat on a crushable subfloor section
 # (Politecnico di Milano, Aerospace 2020, 7(12):174 -- REFERENCE.md section 1 B).
 # SI units throughout.  Tags: "published" = a number of the study or a cited standard/source,
+# "measured" = a dimension or property one measures on the specimen,
 # "calibrated" = tuned so the model reproduces the published test results named,
 # "assumed" = a modelling choice with no published value and little influence on the targets.
+# Element ends: "from" is the lower end, "to" the upper; x_m levers are ahead of the floor's CG.
 name: drop-3m05
+family: drop
 description: 3.05 m drop, 74 kg Hybrid II 50th ATD in a stroking seat on a 4-column honeycomb subfloor
-drop:
+base:
+  motion: drop
   height_m: 3.05            # published: 3.05 m free fall (7.7 m/s impact)
   armed_lead_s: 5.0         # assumed: rig armed 5 s before release
-ground:
-  stiffness_npm: 2.0e+8     # assumed: stiff steel/concrete impact surface (contact settles in < 2 ms)
-  damping_nspm: 1.0e+5      # assumed: ~80 % of critical, the carriage does not bounce
-carriage:
-  mass_kg: 12.0             # assumed: base plate of the subfloor section
-subfloor:
-  front_x_m: 0.25           # assumed: front column row 0.25 m ahead of the floor centre of mass
-  rear_x_m: -0.25           # assumed: rear column row 0.25 m behind it
-  columns:
-    stiffness_npm: 5.0e+6   # assumed: elastic slope of a 150 mm honeycomb block before initiation
-    peak_n: 6536.0          # calibrated: residual strokes 112 mm front / 88 mm rear
-    plateau_n: 5500.0       # published: 5.5 kN sizing per subfloor column
-    plateau_rise_n: 844.76  # calibrated: residual strokes (plateau with slight rise: its restoring pitch moment)
-    peak_decay_m: 0.005     # assumed: the initiation peak is gone after ~1.5 cells of crush
-    rate_factor: 1.0994     # calibrated: residual strokes (REFERENCE: ~1.1 dynamic/static)
-    rate_speed_mps: 0.5     # assumed: rate effect strong from static to low speed, weak above
-    height_m: 0.18          # assumed: core height so that 72 % of it is the 130 mm stroke
-    densification_fraction: 0.7222  # published: 130 mm available stroke (0.7222 x 180 mm)
+bodies:
+  carriage: {mass_kg: 12.0}   # assumed: base plate of the subfloor section
+  floor: {mass_kg: 54.383, pitch_inertia_kgm2: 2.2}  # calibrated: seat EA strokes after the subfloor crush; residual strokes (inertia assumed: ~54 kg plate, 0.7 m long)
+  bucket: {mass_kg: 6.2651}   # calibrated: lumbar peak (moving bucket)
+  pan: {mass_kg: 2.0}         # assumed: seat pan
+  flesh: {mass_kg: 2.0}       # assumed: buttock flesh in contact with the cushion
+  pelvis: {mass_kg: 26.788}   # published: 74 kg Hybrid II less the other segments below
+  torso: {mass_kg: 30.712}    # calibrated: lumbar peak (35-40 kg above the lumbar load cell with the head)
+  head: {mass_kg: 4.5}        # published: Hybrid II head
+  legs: {mass_kg: 10.0}       # assumed: lower legs and feet
+elements:
+  ground:
+    law: contact
+    family: ground
+    from: base
+    to: carriage
+    stiffness_npm: 2.0e+8     # assumed: stiff steel/concrete impact surface (contact settles in < 2 ms)
+    damping_nspm: 1.0e+5      # assumed: ~80 % of critical, the carriage does not bounce
+  column_fl:
+    law: crush
+    family: subfloor
+    from: carriage
+    from_x_m: 0.25             # assumed: column row 0.25 m ahead of the floor centre of mass
+    to: floor
+    to_x_m: 0.25               # assumed: as from_x_m
+    stiffness_npm: 5.0e+6     # assumed: elastic slope of a 150 mm honeycomb block before initiation
+    peak_n: 6536.0            # calibrated: residual strokes 112 mm front / 88 mm rear
+    plateau_n: 5500.0         # published: 5.5 kN sizing per subfloor column
+    plateau_rise_n: 844.76    # calibrated: residual strokes (plateau with slight rise: its restoring pitch moment)
+    peak_decay_m: 0.005       # assumed: the initiation peak is gone after ~1.5 cells of crush
+    rate_factor: 1.0994       # calibrated: residual strokes (REFERENCE: ~1.1 dynamic/static)
+    rate_speed_mps: 0.5       # assumed: rate effect strong from static to low speed, weak above
+    densification_onset_m: 0.130  # published: 130 mm available stroke
     densification_stiffness_npm: 2.0e+7  # assumed: compacted honeycomb
-  force_scale: {fl: 1.0, fr: 1.0, rl: 1.0, rr: 1.0}  # assumed: identical columns
-floor:
-  mass_kg: 54.383           # calibrated: seat EA strokes after the subfloor crush; residual strokes (sandwich floor, tracks, top plates)
-  pitch_inertia_kgm2: 2.2   # assumed: ~54 kg plate, 0.7 m long (m L^2 / 12)
-  seat_x_m: -0.04784        # calibrated: residual strokes 112 mm front / 88 mm rear (floor pitch)
-  feet_x_m: 0.15            # assumed: feet on the floor ahead of the seat
-seat:
-  bucket_mass_kg: 6.2651    # calibrated: lumbar peak (moving bucket)
-  pan_mass_kg: 2.0          # assumed: seat pan
-  pan:
-    stiffness_npm: 2.5e+6   # published: pan-tip deflection ~10 % of cushion deflection at ~8000 N
-    damping_nspm: 900.0     # assumed: ~20 % of critical structural damping
-  ea:
-    stiffness_npm: 1.0e+7   # assumed: absorber elastic slope before stroking
-    peak_n: 12111.0         # calibrated: seat EA stroke starts after the subfloor crush; lumbar peak
-    plateau_n: 11000.0      # published: 11 kN seat EA sizing
-    plateau_rise_n: 0.0     # assumed: flat absorber plateau
-    peak_decay_m: 0.001181  # calibrated: lumbar peak (length of the initiation peak)
-    rate_factor: 1.1648     # calibrated: EA load while stroking 12 % above sizing (12.3 kN measured)
-    rate_speed_mps: 0.5     # assumed: as the honeycomb
+    force_scale: 1.0          # assumed: identical columns
+  column_fr:
+    law: crush
+    family: subfloor
+    from: carriage
+    from_x_m: 0.25             # assumed: column row 0.25 m ahead of the floor centre of mass
+    to: floor
+    to_x_m: 0.25               # assumed: as from_x_m
+    stiffness_npm: 5.0e+6     # assumed: elastic slope of a 150 mm honeycomb block before initiation
+    peak_n: 6536.0            # calibrated: residual strokes 112 mm front / 88 mm rear
+    plateau_n: 5500.0         # published: 5.5 kN sizing per subfloor column
+    plateau_rise_n: 844.76    # calibrated: residual strokes (plateau with slight rise: its restoring pitch moment)
+    peak_decay_m: 0.005       # assumed: the initiation peak is gone after ~1.5 cells of crush
+    rate_factor: 1.0994       # calibrated: residual strokes (REFERENCE: ~1.1 dynamic/static)
+    rate_speed_mps: 0.5       # assumed: rate effect strong from static to low speed, weak above
+    densification_onset_m: 0.130  # published: 130 mm available stroke
+    densification_stiffness_npm: 2.0e+7  # assumed: compacted honeycomb
+    force_scale: 1.0          # assumed: identical columns
+  column_rl:
+    law: crush
+    family: subfloor
+    from: carriage
+    from_x_m: -0.25             # assumed: column row 0.25 m behind the floor centre of mass
+    to: floor
+    to_x_m: -0.25               # assumed: as from_x_m
+    stiffness_npm: 5.0e+6     # assumed: elastic slope of a 150 mm honeycomb block before initiation
+    peak_n: 6536.0            # calibrated: residual strokes 112 mm front / 88 mm rear
+    plateau_n: 5500.0         # published: 5.5 kN sizing per subfloor column
+    plateau_rise_n: 844.76    # calibrated: residual strokes (plateau with slight rise: its restoring pitch moment)
+    peak_decay_m: 0.005       # assumed: the initiation peak is gone after ~1.5 cells of crush
+    rate_factor: 1.0994       # calibrated: residual strokes (REFERENCE: ~1.1 dynamic/static)
+    rate_speed_mps: 0.5       # assumed: rate effect strong from static to low speed, weak above
+    densification_onset_m: 0.130  # published: 130 mm available stroke
+    densification_stiffness_npm: 2.0e+7  # assumed: compacted honeycomb
+    force_scale: 1.0          # assumed: identical columns
+  column_rr:
+    law: crush
+    family: subfloor
+    from: carriage
+    from_x_m: -0.25             # assumed: column row 0.25 m behind the floor centre of mass
+    to: floor
+    to_x_m: -0.25               # assumed: as from_x_m
+    stiffness_npm: 5.0e+6     # assumed: elastic slope of a 150 mm honeycomb block before initiation
+    peak_n: 6536.0            # calibrated: residual strokes 112 mm front / 88 mm rear
+    plateau_n: 5500.0         # published: 5.5 kN sizing per subfloor column
+    plateau_rise_n: 844.76    # calibrated: residual strokes (plateau with slight rise: its restoring pitch moment)
+    peak_decay_m: 0.005       # assumed: the initiation peak is gone after ~1.5 cells of crush
+    rate_factor: 1.0994       # calibrated: residual strokes (REFERENCE: ~1.1 dynamic/static)
+    rate_speed_mps: 0.5       # assumed: rate effect strong from static to low speed, weak above
+    densification_onset_m: 0.130  # published: 130 mm available stroke
+    densification_stiffness_npm: 2.0e+7  # assumed: compacted honeycomb
+    force_scale: 1.0          # assumed: identical columns
+  seat_ea:
+    law: crush
+    family: seat_ea
+    from: floor
+    from_x_m: -0.04784        # calibrated: residual strokes 112 mm front / 88 mm rear (floor pitch)
+    to: bucket
+    stiffness_npm: 1.0e+7     # assumed: absorber elastic slope before stroking
+    peak_n: 12111.0           # calibrated: seat EA stroke starts after the subfloor crush; lumbar peak
+    plateau_n: 11000.0        # published: 11 kN seat EA sizing
+    plateau_rise_n: 0.0       # assumed: flat absorber plateau
+    peak_decay_m: 0.001181    # calibrated: lumbar peak (length of the initiation peak)
+    rate_factor: 1.1648       # calibrated: EA load while stroking 12 % above sizing (12.3 kN measured)
+    rate_speed_mps: 0.5       # assumed: as the honeycomb
+    densification_onset_m: 0.130  # published: 130 mm available seat stroke
     densification_stiffness_npm: 5.0e+7  # assumed: bottoming by honeycomb compaction
-    stroke_m: 0.130         # published: 130 mm available seat stroke
-  shoulder_belt:            # 4-point belt, shoulder straps to anchors behind the backrest (published layout)
-    stiffness_npm: 4.0174e+4  # calibrated: lumbar peak (vertical stiffness of both straps on the torso)
-    damping_nspm: 250.0     # assumed: ~10 % of critical for the upper torso hanging in the straps
-    slack_m: 0.0101         # calibrated: lumbar double peak (torso travel before the straps pull)
-cushion:
-  thickness_m: 0.07481      # calibrated: lumbar peak (published foam discs 51-114 mm thick)
-  elastic:
-    exponential_a_n: 3053.8       # calibrated: lumbar peak and double peak
-    exponential_b_per_m: 25.51    # calibrated: lumbar peak and double peak
+  seat_pan:
+    law: spring_damper
+    family: seat_pan
+    from: bucket
+    to: pan
+    stiffness_npm: 2.5e+6     # published: pan-tip deflection ~10 % of cushion deflection at ~8000 N
+    damping_nspm: 900.0       # assumed: ~20 % of critical structural damping
+  cushion:
+    law: qlv
+    family: cushion
+    from: pan
+    to: flesh
+    thickness_m: 0.07481      # calibrated: lumbar peak (published foam discs 51-114 mm thick)
+    exponential_a_n: 3053.8   # calibrated: lumbar peak and double peak
+    exponential_b_per_m: 25.51  # calibrated: lumbar peak and double peak
     polynomial_coefficients: [0.0, 0.0, 0.0]  # assumed: exponential law used
-    densification_n: 311.82       # calibrated: lumbar peak
-    strain_cap: 0.95              # assumed: numerical cap of the densification term
-  prony:
-    g_inf: 0.3646           # calibrated: strong rate effect static -> 0.8 m/s, weaker above
-    weights: [0.37070, 0.26470] # calibrated: as g_inf
-    tau_s: [0.002, 0.05]    # calibrated: as g_inf
-atd:
-  mass_kg: 74.0             # published: 74 kg Hybrid II 50th
-  upper_torso_kg: 30.712    # calibrated: lumbar peak (35-40 kg above the lumbar load cell with the head)
-  head_kg: 4.5              # published: Hybrid II head
-  legs_kg: 10.0             # assumed: lower legs and feet
-  buttock_flesh_kg: 2.0     # assumed: buttock flesh in contact with the cushion
+    densification_n: 311.82   # calibrated: lumbar peak
+    strain_cap: 0.95          # assumed: numerical cap of the densification term
+    bottoming_stiffness_npm: 0.0  # assumed: no compacted-foam stop
+    g_inf: 0.3646             # calibrated: strong rate effect static -> 0.8 m/s, weaker above
+    prony_weights: [0.37070, 0.26470]  # calibrated: as g_inf
+    prony_tau_s: [0.002, 0.05]  # calibrated: as g_inf
   buttock:
-    stiffness_npm: 180000.0 # published: buttock tissue 180 kN/m (Van Toen 2012)
-    damping_nspm: 3100.0    # published: 3.1 kN s/m (Van Toen 2012)
+    law: spring_damper
+    family: atd
+    from: flesh
+    to: pelvis
+    stiffness_npm: 180000.0   # published: buttock tissue 180 kN/m (Van Toen 2012)
+    damping_nspm: 3100.0      # published: 3.1 kN s/m (Van Toen 2012)
   lumbar:
+    law: spring_damper
+    family: atd
+    from: pelvis
+    to: torso
     stiffness_npm: 2.1693e+6  # calibrated: lumbar double peak
-    damping_nspm: 547.15    # calibrated: lumbar double peak
+    damping_nspm: 547.15      # calibrated: lumbar double peak
   neck:
-    stiffness_npm: 1.6e+5   # assumed: ~30 Hz head on neck
-    damping_nspm: 500.0     # assumed: ~20 % of critical
+    law: spring_damper
+    family: atd
+    from: torso
+    to: head
+    stiffness_npm: 1.6e+5     # assumed: ~30 Hz head on neck
+    damping_nspm: 500.0       # assumed: ~20 % of critical
   hip:
-    stiffness_npm: 2.0e+4   # assumed: thighs loosely coupling the legs to the pelvis
-    damping_nspm: 300.0     # assumed: light
+    law: spring_damper
+    family: atd
+    from: legs
+    to: pelvis
+    stiffness_npm: 2.0e+4     # assumed: thighs loosely coupling the legs to the pelvis
+    damping_nspm: 300.0       # assumed: light
   feet:
-    stiffness_npm: 2.0e+5   # assumed: heel/shoe contact on the floor
-    damping_nspm: 1500.0    # assumed: heel padding
+    law: contact
+    family: atd
+    from: floor
+    from_x_m: 0.15            # assumed: feet on the floor ahead of the seat
+    to: legs
+    stiffness_npm: 2.0e+5     # assumed: heel/shoe contact on the floor
+    damping_nspm: 1500.0      # assumed: heel padding
+  shoulder_belt:              # 4-point belt, shoulder straps to anchors behind the backrest (published layout)
+    law: belt
+    family: restraint
+    from: bucket
+    to: torso
+    stiffness_npm: 4.0174e+4  # calibrated: lumbar peak (vertical stiffness of both straps on the torso)
+    damping_nspm: 250.0       # assumed: ~10 % of critical for the upper torso hanging in the straps
+    slack_m: 0.0101           # calibrated: lumbar double peak (torso travel before the straps pull)
+    pretension_n: 0.0         # assumed: no pretension
+    angle_deg: 90.0           # assumed: acting vertically
+sensors:
+  carriage_az: {body: carriage}
+  floor_az: {body: floor, x_m: -0.04784}
+  seat_pan_az: {body: pan}
+  pelvis_az: {body: pelvis}
+  chest_az: {body: torso}
+  head_az: {body: head}
+  lumbar_fz: {element: lumbar, quantity: force}
+  seat_ea_fz: {element: seat_ea, quantity: force}
+  seat_stroke: {element: seat_ea, quantity: stroke}
+  subfloor_fz_fl: {element: column_fl, quantity: force}
+  subfloor_fz_fr: {element: column_fr, quantity: force}
+  subfloor_fz_rl: {element: column_rl, quantity: force}
+  subfloor_fz_rr: {element: column_rr, quantity: force}
+  subfloor_stroke_front: {element: column_fl, quantity: stroke}
+  subfloor_stroke_rear: {element: column_rl, quantity: stroke}
 record:
   fs_hz: 12500.0            # published: DAQ at 12.5 kHz
-  substeps: 2               # assumed: 25 kHz solver step; halving it moves the lumbar peak 0.02 % (tests)
+  substeps: 2               # assumed: 25 kHz solver step
   pretrigger_s: 0.05        # assumed: 50 ms before first ground contact
   duration_s: 0.30          # assumed: 300 ms after first ground contact
+  settle_s: 0.3             # assumed: static settling under belt pretension before release
 daq:
   enabled: false            # assumed: ideal sensors in the nominal scenario
   seed: 0                   # assumed: default noise seed

@@ -1,6 +1,6 @@
-"""Lumped-parameter impact solver of the drop rig (pure numpy/numba core, no ROS)."""
+"""Lumped-parameter impact solver of vertical-impact rigs (pure numpy/numba core, no ROS)."""
 from sim_nodes.solver.scenario import Scenario, ScenarioError, list_scenarios, load_scenario
-from sim_nodes.solver.simulate import SimResult, simulate
+from sim_nodes.solver.simulate import SimResult, simulate, simulate_batch
 
 __all__ = ["Scenario", "ScenarioError", "SimResult", "list_scenarios", "load_scenario",
-           "simulate"]
+           "simulate", "simulate_batch"]

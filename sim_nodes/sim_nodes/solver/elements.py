@@ -38,7 +38,8 @@ QLV_G_INF = 5  # long-time relaxation modulus fraction G∞
 QLV_POLY_1 = 6  # polynomial elastic law c1 δ + c2 δ² + c3 δ³: c1 in N/m
 QLV_POLY_2 = 7  # c2, N/m²
 QLV_POLY_3 = 8  # c3, N/m³
-QLV_NPARAM = 9
+QLV_BOTTOMING = 9  # stiffness of the compacted foam past the strain cap (solid thickness), N/m
+QLV_NPARAM = 10
 
 
 def crush_params(stiffness_npm: float, peak_n: float, plateau_n: float, peak_decay_m: float,
@@ -62,7 +63,8 @@ def crush_params(stiffness_npm: float, peak_n: float, plateau_n: float, peak_dec
 
 def qlv_params(a_n: float, b_per_m: float, thickness_m: float, densification_n: float,
                strain_cap: float, g_inf: float,
-               polynomial: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> np.ndarray:
+               polynomial: tuple[float, float, float] = (0.0, 0.0, 0.0),
+               bottoming_npm: float = 0.0) -> np.ndarray:
     """Parameter vector of the QLV cushion's elastic law and G∞ (see the ``QLV_*`` indices).
 
     The elastic law is the sum of the exponential and the polynomial terms, so either family
@@ -76,6 +78,7 @@ def qlv_params(a_n: float, b_per_m: float, thickness_m: float, densification_n: 
     p[QLV_DENSIFICATION] = densification_n
     p[QLV_STRAIN_CAP] = strain_cap
     p[QLV_G_INF] = g_inf
+    p[QLV_BOTTOMING] = bottoming_npm
     return p
 
 
@@ -184,7 +187,8 @@ def qlv_elastic_force(delta: float, p: np.ndarray) -> float:
 
     A (e^(Bδ) − 1) + c1 δ + c2 δ² + c3 δ³, plus D ε³/(1 − ε) with ε = δ/thickness for
     densification; past the strain cap the law continues along its tangent so an overshooting
-    explicit step stays finite.
+    explicit step stays finite; the compacted foam adds ``bottoming`` stiffness there, so the
+    cushion stops at its solid thickness.
     """
     if delta <= 0.0:
         return 0.0
@@ -200,7 +204,7 @@ def qlv_elastic_force(delta: float, p: np.ndarray) -> float:
             + p[QLV_POLY_1] + d * (2.0 * p[QLV_POLY_2] + 3.0 * d * p[QLV_POLY_3]) \
             + p[QLV_DENSIFICATION] / thickness * eps * eps * (3.0 - 2.0 * eps) \
             / ((1.0 - eps) * (1.0 - eps))
-        force += slope * (delta - cap)
+        force += (slope + p[QLV_BOTTOMING]) * (delta - cap)
     return force
 
 
@@ -226,7 +230,7 @@ def qlv_elastic_energy(delta: float, p: np.ndarray) -> float:
     if delta <= cap:
         return _qlv_energy_below_cap(delta, p)
     f_cap = qlv_elastic_force(cap, p)
-    f_delta = qlv_elastic_force(delta, p)
+    f_delta = qlv_elastic_force(delta, p)  # linear past the cap: the trapezoid is exact
     return _qlv_energy_below_cap(cap, p) + 0.5 * (f_cap + f_delta) * (delta - cap)
 
 

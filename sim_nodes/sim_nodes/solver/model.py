@@ -1,19 +1,24 @@
-"""Lumped-parameter model of the drop rig: assembly from a scenario and the time-stepping kernel.
+"""The rig kernel: any scenario's bodies and elements, one compiled integrator, N variants at once.
 
-Bodies move vertically only (rig z up); the floor also pitches (small angles: a floor point at
-``x`` metres ahead of the floor's centre of mass moves by ``u_floor + x·θ``).  Displacements
-``u`` are measured from the configuration at first ground contact with every element unloaded,
-so gravitational potential energy is ``Σ m g u`` and equals ``M g h`` at release.
+Bodies move vertically (rig z up); a body with a pitch inertia also pitches (small angles: a
+point ``x`` metres ahead of its centre of mass moves by ``u + x·θ``).  Displacements ``u`` are
+measured from the configuration at time zero with every element unloaded (first ground contact
+of a drop; start of the pulse of a prescribed base), so gravitational potential energy is
+``Σ m g u``.
 
-Load paths from the floor: seat EA → bucket → pan → cushion → buttock flesh → pelvis → lumbar
-spine → upper torso → neck → head; the legs stand on the floor and hang from the pelvis at the
-hip; the shoulder straps of the 4-point belt run from the bucket (anchors behind the backrest)
-to the upper torso, so part of its deceleration bypasses the lumbar load cell.
+Base motion: ``drop``, a fixed ground at u = 0 that the rig falls onto from ``height_m``; or
+``pulse``, a prescribed carriage that free-falls and is then decelerated by the pulse (its
+accelerometer reads the pulse: specific force), coming to rest at the pulse's end.
 
-Integrator: kick-drift-kick leapfrog at ``1 / (fs · substeps)``.  It is exact for the free fall
-(first contact falls exactly on t = 0), second order for the elastic forces, and with element
-work accumulated by the trapezoid rule the discrete energy balance telescopes to a bounded
-O(h²) residual.  Velocity-dependent forces (dampers, crush rate) use the mid-step velocity.
+Integrator: kick-drift-kick leapfrog at ``1 / (fs · substeps)``, exact for the free fall (time
+zero falls on a step), second order elsewhere; element forces use positions at the step's end
+and rates at mid-step.  Element work is accumulated by the trapezoid rule, which makes the
+discrete energy balance exact up to the leapfrog's kinetic-energy term ``Σ m h² a² / 8``
+(reported apart: :mod:`energy`).
+
+Variants: :func:`run_kernel` integrates ``V`` parameter sets of one rig (same bodies, elements
+and sensors; any numbers) in parallel over variants; a single run is the case ``V = 1`` of the
+same compiled code, so a variant gives the same samples in a batch as alone.
 """
 from __future__ import annotations
 
@@ -21,60 +26,66 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 from msgs_py.catalogue import G0
-from sim_nodes.solver import elements as el
-from sim_nodes.solver.scenario import Scenario
+from sim_nodes.solver import laws
+from sim_nodes.solver.scenario import BASE, Scenario
 
-# degrees of freedom
-CARRIAGE, FLOOR, PITCH, BUCKET, PAN, FLESH, PELVIS, TORSO, HEAD, LEGS = range(10)
-N_DOF = 10
-TRANSLATIONAL = np.array([d for d in range(N_DOF) if d != PITCH])
+FIXED, PULSE = 0, 1
+SENSE_BODY, SENSE_FORCE, SENSE_STROKE, SENSE_BASE = range(4)
+N_ENERGY = 6  # kinetic, leapfrog term Σ m h² a²/8, potential, stored, element work, base work
+SETTLE_DAMPING_PER_S = 150.0  # velocity damping of the static settling under belt pretension
+SETTLE_SUBSTEPS = 4  # settling step = SETTLE_SUBSTEPS x the integration step
 
-# elements
-(GROUND, COLUMN_FL, COLUMN_FR, COLUMN_RL, COLUMN_RR, SEAT_EA, SEAT_PAN, CUSHION, BUTTOCK,
- LUMBAR, NECK, HIP, FEET, SHOULDER_BELT) = range(14)
-N_ELEMENT = 14
-COLUMNS = (COLUMN_FL, COLUMN_FR, COLUMN_RL, COLUMN_RR)
-CRUSH_ELEMENTS = (COLUMN_FL, COLUMN_FR, COLUMN_RL, COLUMN_RR, SEAT_EA)  # rows of ModelArrays.crush
 
-ELEMENT_FAMILY = {
-    GROUND: "ground", COLUMN_FL: "subfloor", COLUMN_FR: "subfloor", COLUMN_RL: "subfloor",
-    COLUMN_RR: "subfloor", SEAT_EA: "seat_ea", SEAT_PAN: "seat_pan", CUSHION: "cushion",
-    BUTTOCK: "atd", LUMBAR: "atd", NECK: "atd", HIP: "atd", FEET: "atd",
-    SHOULDER_BELT: "restraint",
-}
+@dataclass(frozen=True)
+class Topology:
+    """What all variants of a rig share: degrees of freedom, element ends, sensors."""
+
+    body_names: tuple[str, ...]
+    element_names: tuple[str, ...]
+    element_laws: tuple[str, ...]
+    element_families: tuple[str, ...]
+    channels: tuple[str, ...]
+    translational: np.ndarray  # (n_dof,) 1.0 for a z DOF, 0.0 for a pitch
+    body_dof: np.ndarray  # (n_body,) z DOF of each body
+    body_pitch: np.ndarray  # (n_body,) pitch DOF or -1
+    law: np.ndarray  # (E,)
+    ends: np.ndarray  # (E, 4) int: lower z DOF, lower pitch DOF, upper z, upper pitch (-1: none; z -1: base)
+    levers: np.ndarray  # (E, 2) lower x, upper x
+    sensor_kind: np.ndarray  # (K,)
+    sensor_index: np.ndarray  # (K, 2) int: z DOF / element, pitch DOF
+    sensor_x: np.ndarray  # (K,)
+    motion: int
+
+
+@dataclass(frozen=True)
+class Variant:
+    """The numbers of one variant."""
+
+    mass: np.ndarray  # (n_dof,) kg or kg m²
+    params: np.ndarray  # (E, N_PARAM)
+    base: np.ndarray  # (6,) pulse: peak specific force, duration, rise, v0, release time, -
+    start: np.ndarray  # (4,) start u, start v, held u, hold steps
+    settle_steps: int
 
 
 @dataclass(frozen=True)
 class ModelArrays:
-    """Everything the kernel needs, as contiguous arrays (built by :func:`assemble`)."""
-
-    mass: np.ndarray  # (N_DOF,) kg, or kg m² for the pitch
-    lever: np.ndarray  # floor-point positions ahead of the floor's CG, m: front, rear, seat, feet
-    linear: np.ndarray  # (N_ELEMENT, 2): stiffness, damping of contact/spring elements
-    crush: np.ndarray  # (len(CRUSH_ELEMENTS), CRUSH_NPARAM), rows in CRUSH_ELEMENTS order
-    qlv: np.ndarray  # (QLV_NPARAM,)
-    prony_weights: np.ndarray
-    prony_taus: np.ndarray
+    topology: Topology
+    variants: tuple[Variant, ...]
     gravity: float
     step_s: float
     substeps: int
     n_samples: int
-    hold_steps: int  # steps held before release (only when the fall is shorter than the pretrigger)
-    start_u: float  # common displacement of every body once integration starts, m
-    start_v: float  # common velocity then, m/s
-    height_m: float  # drop height (the held position)
-    belt_slack_m: float  # torso travel down the backrest before the shoulder belts pull
+    t0: float
+    fs: float
+    height_m: tuple[float, ...]  # release height above the time-zero position, per variant
 
-
-def _crush_from(section: dict, onset_m: float, scale: float = 1.0) -> np.ndarray:
-    return el.crush_params(section["stiffness_npm"], section["peak_n"], section["plateau_n"],
-                           section["peak_decay_m"], section["rate_factor"],
-                           section["rate_speed_mps"], onset_m,
-                           section["densification_stiffness_npm"], scale,
-                           section["plateau_rise_n"] / onset_m)
+    @property
+    def mass(self) -> np.ndarray:
+        return self.variants[0].mass
 
 
 def impact_speed(height_m: float, gravity: float = G0) -> float:
@@ -82,127 +93,244 @@ def impact_speed(height_m: float, gravity: float = G0) -> float:
     return math.sqrt(2.0 * gravity * height_m)
 
 
-def assemble(scenario: Scenario, substeps: int | None = None) -> ModelArrays:
-    """Kernel arrays of a scenario; ``substeps`` overrides ``record.substeps`` (convergence)."""
-    p = scenario.to_dict()
-    gravity = G0
-    atd, seat, floor, sub = p["atd"], p["seat"], p["floor"], p["subfloor"]
-    pelvis_kg = atd["mass_kg"] - atd["upper_torso_kg"] - atd["head_kg"] - atd["legs_kg"] \
-        - atd["buttock_flesh_kg"]
-    mass = np.empty(N_DOF)
-    mass[CARRIAGE] = p["carriage"]["mass_kg"]
-    mass[FLOOR] = floor["mass_kg"]
-    mass[PITCH] = floor["pitch_inertia_kgm2"]
-    mass[BUCKET] = seat["bucket_mass_kg"]
-    mass[PAN] = seat["pan_mass_kg"]
-    mass[FLESH] = atd["buttock_flesh_kg"]
-    mass[PELVIS] = pelvis_kg
-    mass[TORSO] = atd["upper_torso_kg"]
-    mass[HEAD] = atd["head_kg"]
-    mass[LEGS] = atd["legs_kg"]
+def pulse_speed(peak_sf: float, duration: float, gravity: float = G0) -> float:
+    """Speed at the pulse's start that the pulse brings to rest: ∫(specific force − g) dt."""
+    return peak_sf * 2.0 * duration / math.pi - gravity * duration
 
-    sx = floor["seat_x_m"]
-    lever = np.array([sub["front_x_m"], sub["rear_x_m"], sx, floor["feet_x_m"]])
-    linear = np.zeros((N_ELEMENT, 2))
-    for e, section in ((GROUND, p["ground"]), (SEAT_PAN, seat["pan"]), (BUTTOCK, atd["buttock"]),
-                       (LUMBAR, atd["lumbar"]), (NECK, atd["neck"]), (HIP, atd["hip"]),
-                       (FEET, atd["feet"]), (SHOULDER_BELT, seat["shoulder_belt"])):
-        linear[e] = section["stiffness_npm"], section["damping_nspm"]
 
-    columns = sub["columns"]
-    column_onset = columns["densification_fraction"] * columns["height_m"]
-    scales = sub["force_scale"]
-    crush = np.stack([
-        _crush_from(columns, column_onset, scales["fl"]),
-        _crush_from(columns, column_onset, scales["fr"]),
-        _crush_from(columns, column_onset, scales["rl"]),
-        _crush_from(columns, column_onset, scales["rr"]),
-        _crush_from(seat["ea"], seat["ea"]["stroke_m"]),
-    ])
+def _topology(scenario: Scenario) -> Topology:
+    rig = scenario.rig
+    body_dof, body_pitch, translational = [], [], []
+    for body in rig.bodies:
+        body_dof.append(len(translational))
+        translational.append(1.0)
+        if body.pitch_inertia_kgm2 is not None:
+            body_pitch.append(len(translational))
+            translational.append(0.0)
+        else:
+            body_pitch.append(-1)
+    index = {b.name: i for i, b in enumerate(rig.bodies)}
 
-    cushion = p["cushion"]
-    elastic = cushion["elastic"]
-    qlv = el.qlv_params(elastic["exponential_a_n"], elastic["exponential_b_per_m"],
-                        cushion["thickness_m"], elastic["densification_n"],
-                        elastic["strain_cap"], cushion["prony"]["g_inf"],
-                        tuple(elastic["polynomial_coefficients"]))
+    def end(name: str) -> tuple[int, int]:
+        if name == BASE:
+            return -1, -1
+        return body_dof[index[name]], body_pitch[index[name]]
 
-    record = p["record"]
-    n_sub = int(substeps if substeps is not None else record["substeps"])
-    fs = record["fs_hz"]
-    step = 1.0 / (fs * n_sub)
-    n_samples = int(round((record["pretrigger_s"] + record["duration_s"]) * fs)) + 1
-    height = p["drop"]["height_m"]
-    pretrigger = round(record["pretrigger_s"] * fs) / fs
+    ends = np.array([[*end(e.lower), *end(e.upper)] for e in rig.elements], dtype=np.int64)
+    levers = np.array([[e.lower_x_m, e.upper_x_m] for e in rig.elements], dtype=np.float64)
+    law = np.array([laws.LAWS[e.law].id for e in rig.elements], dtype=np.int64)
+    names = [e.name for e in rig.elements]
+    kinds, idx, xs = [], [], []
+    for s in rig.sensors:
+        if s.kind == "acceleration" and s.target == BASE:
+            kinds.append(SENSE_BASE)
+            idx.append((-1, -1))
+        elif s.kind == "acceleration":
+            kinds.append(SENSE_BODY)
+            idx.append(end(s.target))
+        else:
+            kinds.append(SENSE_FORCE if s.kind == "force" else SENSE_STROKE)
+            idx.append((names.index(s.target), -1))
+        xs.append(s.x_m)
+    return Topology(tuple(b.name for b in rig.bodies), tuple(names),
+                    tuple(e.law for e in rig.elements), tuple(e.family for e in rig.elements),
+                    tuple(s.channel for s in rig.sensors), np.array(translational),
+                    np.array(body_dof, dtype=np.int64), np.array(body_pitch, dtype=np.int64),
+                    law, ends, levers, np.array(kinds, dtype=np.int64),
+                    np.array(idx, dtype=np.int64).reshape(-1, 2), np.array(xs, dtype=np.float64),
+                    FIXED if rig.motion == "drop" else PULSE)
+
+
+def _variant(scenario: Scenario, topo: Topology, gravity: float, step: float, pretrigger: float,
+             settle_s: float) -> tuple[Variant, float]:
+    rig = scenario.rig
+    mass = np.empty(topo.translational.size)
+    for i, body in enumerate(rig.bodies):
+        mass[topo.body_dof[i]] = body.mass_kg
+        if topo.body_pitch[i] >= 0:
+            mass[topo.body_pitch[i]] = body.pitch_inertia_kgm2
+    params = np.stack([laws.LAWS[e.law].row(e.params) for e in rig.elements])
+    base = np.zeros(6)
+    if rig.motion == "drop":
+        height = rig.height_m
+    else:
+        pulse = rig.pulse
+        peak = pulse["peak_g"] * G0
+        v0 = pulse_speed(peak, pulse["duration_s"], gravity)
+        height = v0 * v0 / (2.0 * gravity)
+        base[:4] = peak, pulse["duration_s"], pulse["rise_s"], v0
     fall_time = math.sqrt(2.0 * height / gravity)
+    base[4] = -fall_time
     if fall_time >= pretrigger:
         hold_steps = 0
         start_u = impact_speed(height, gravity) * pretrigger - 0.5 * gravity * pretrigger ** 2
         start_v = -(impact_speed(height, gravity) - gravity * pretrigger)
     else:
         # released inside the record: held still until the first step after release, started
-        # there on the analytic fall so that first contact still falls exactly on t = 0
-        hold_steps = int(math.ceil((pretrigger - fall_time) / step))
+        # there on the analytic fall so that time zero still falls exactly on a step
+        hold_steps = int(math.ceil((pretrigger - fall_time) / step - 1e-9))
         since_release = hold_steps * step - (pretrigger - fall_time)
         start_u = height - 0.5 * gravity * since_release ** 2
         start_v = -gravity * since_release
-    return ModelArrays(mass, lever, linear, crush, qlv,
-                       np.array(cushion["prony"]["weights"], dtype=np.float64),
-                       np.array(cushion["prony"]["tau_s"], dtype=np.float64),
-                       gravity, step, n_sub, n_samples, hold_steps, start_u, start_v, height,
-                       seat["shoulder_belt"]["slack_m"])
+    pretensioned = any(e.law == "belt" and e.params["pretension_n"] > 0 for e in rig.elements)
+    settle_steps = int(round(settle_s / (SETTLE_SUBSTEPS * step))) if pretensioned else 0
+    return Variant(mass, params, base, np.array([start_u, start_v, height, hold_steps]),
+                   settle_steps), height
+
+
+def assemble(scenario: Scenario, substeps: int | None = None) -> ModelArrays:
+    """Kernel arrays of a scenario; ``substeps`` overrides ``record.substeps`` (convergence)."""
+    return assemble_variants([scenario], substeps)
+
+
+def assemble_variants(scenarios, substeps: int | None = None) -> ModelArrays:
+    """Kernel arrays of variants of one rig (same topology and record; any numbers)."""
+    scenarios = list(scenarios)
+    first = scenarios[0]
+    topo = _topology(first)
+    record = first.get("record")
+    n_sub = int(substeps if substeps is not None else record["substeps"])
+    fs = record["fs_hz"]
+    step = 1.0 / (fs * n_sub)
+    n_samples = int(round((record["pretrigger_s"] + record["duration_s"]) * fs)) + 1
+    pretrigger = round(record["pretrigger_s"] * fs) / fs
+    variants, heights = [], []
+    for s in scenarios:
+        if s.get("record") != record:
+            raise ValueError("variants must share the record section")
+        t = _topology(s)
+        if (t.body_names, t.element_names, t.element_laws, t.channels) != \
+                (topo.body_names, topo.element_names, topo.element_laws, topo.channels) \
+                or not np.array_equal(t.ends, topo.ends):
+            raise ValueError("variants must share bodies, elements and sensors")
+        v, h = _variant(s, topo, G0, step, pretrigger, record["settle_s"])
+        variants.append(v)
+        heights.append(h)
+    return ModelArrays(topo, tuple(variants), G0, step, n_sub, n_samples, -pretrigger, fs,
+                       tuple(heights))
+
+
+# --- the kernel ----------------------------------------------------------------------------------
+@njit(cache=True)
+def base_motion(kind, bp, t, gravity):
+    """(u, v, kinematic a, specific force) of the base at time ``t``."""
+    if kind == FIXED:
+        return 0.0, 0.0, 0.0, gravity
+    peak, duration, rise, v0, release = bp[0], bp[1], bp[2], bp[3], bp[4]
+    if t <= 0.0:
+        if t < release:  # held on its hooks before release
+            return v0 * v0 / (2.0 * gravity), 0.0, 0.0, gravity
+        return -v0 * t - 0.5 * gravity * t * t, -v0 - gravity * t, -gravity, 0.0
+    # first quarter-sine up to the peak at ``rise``, second down to zero at ``duration``
+    tt = t if t < duration else duration
+    w1 = 0.5 * math.pi / rise
+    t1 = tt if tt < rise else rise
+    sf = 0.0
+    dv = peak * (1.0 - math.cos(w1 * t1)) / w1
+    du = peak * (t1 - math.sin(w1 * t1) / w1) / w1
+    if tt <= rise:
+        sf = peak * math.sin(w1 * tt)
+    else:
+        w2 = 0.5 * math.pi / (duration - rise)
+        t2 = tt - rise
+        sf = peak * math.cos(w2 * t2)
+        dv1 = peak / w1
+        du += dv1 * t2 + peak * (1.0 - math.cos(w2 * t2)) / (w2 * w2)
+        dv += peak * math.sin(w2 * t2) / w2
+    v = -v0 + dv - gravity * tt
+    u = -v0 * tt + du - 0.5 * gravity * tt * tt
+    if t >= duration:  # arrested at the pulse's end: at rest, reads 1 g
+        return u, 0.0, 0.0, gravity
+    return u, v, sf - gravity, sf
 
 
 @njit(cache=True)
-def run_kernel(mass: np.ndarray, lever: np.ndarray, linear: np.ndarray, crush: np.ndarray,
-               qlv: np.ndarray, weights: np.ndarray, taus: np.ndarray, gravity: float, h: float,
-               substeps: int, n_samples: int, hold_steps: int, start_u: float, start_v: float,
-               held_u: float, belt_slack: float):
-    """Integrate the model; returns per-sample arrays (see :class:`RawResult`).
+def _point(u, z, p, x, base_u):
+    if z < 0:
+        return base_u
+    return u[z] + (x * u[p] if p >= 0 else 0.0)
 
-    The kinematics are written out element by element (rather than through a generic
-    connectivity table) so the whole state stays in registers: this is the hot loop.
-    """
-    xf, xr, xs, xk = lever[0], lever[1], lever[2], lever[3]
+
+@njit(cache=True)
+def _forces(u, hv, bu, bhv, ends, levers, law, params, state, aux, d, f, acc, inv, trans, g,
+            n_el, n_dof):
+    for i in range(n_dof):
+        acc[i] = 0.0
+    for e in range(n_el):
+        lo_z, lo_p, hi_z, hi_p = ends[e, 0], ends[e, 1], ends[e, 2], ends[e, 3]
+        xl, xu = levers[e, 0], levers[e, 1]
+        d[e] = _point(u, lo_z, lo_p, xl, bu) - _point(u, hi_z, hi_p, xu, bu)
+        rate = _point(hv, lo_z, lo_p, xl, bhv) - _point(hv, hi_z, hi_p, xu, bhv)
+        force = laws.law_force(law[e], params[e], d[e], rate, state[e], aux[e])
+        f[e] = force
+        if lo_z >= 0:
+            acc[lo_z] -= force
+            if lo_p >= 0:
+                acc[lo_p] -= xl * force
+        if hi_z >= 0:
+            acc[hi_z] += force
+            if hi_p >= 0:
+                acc[hi_p] += xu * force
+    for i in range(n_dof):
+        acc[i] = acc[i] * inv[i] - g * trans[i]
+
+
+@njit(cache=True)
+def _run_one(mass, params, bp, start, settle_steps, trans, ends, levers, law, s_kind, s_index,
+             s_x, motion, gravity, h, substeps, n_samples, t0, full, out_sense, out_energy,
+             out_u, out_v, out_a, out_d, out_f, out_w, out_st, out_state):
+    n_dof = mass.size
+    n_el = law.size
     inv = 1.0 / mass
-    k_g, c_g = linear[GROUND, 0], linear[GROUND, 1]
-    k_pan, c_pan = linear[SEAT_PAN, 0], linear[SEAT_PAN, 1]
-    k_bt, c_bt = linear[BUTTOCK, 0], linear[BUTTOCK, 1]
-    k_lu, c_lu = linear[LUMBAR, 0], linear[LUMBAR, 1]
-    k_nk, c_nk = linear[NECK, 0], linear[NECK, 1]
-    k_hp, c_hp = linear[HIP, 0], linear[HIP, 1]
-    k_ft, c_ft = linear[FEET, 0], linear[FEET, 1]
-    k_sb, c_sb = linear[SHOULDER_BELT, 0], linear[SHOULDER_BELT, 1]
-    p_fl, p_fr, p_rl, p_rr, p_ea = crush[0], crush[1], crush[2], crush[3], crush[4]
-    decay, ramp = el.prony_coefficients(weights, taus, h)
-    history = np.zeros(taus.size)
+    state = np.zeros((n_el, laws.N_STATE))
+    aux = np.zeros((n_el, laws.N_AUX))
+    d = np.zeros(n_el)
+    f = np.zeros(n_el)
+    d_old = np.zeros(n_el)
+    f_old = np.zeros(n_el)
+    work = np.zeros(n_el)
+    stored0 = np.zeros(n_el)
+    u = np.zeros(n_dof)
+    v = np.zeros(n_dof)
+    a = np.zeros(n_dof)
+    hv = np.zeros(n_dof)
 
-    u = np.full(N_DOF, start_u)
-    v = np.full(N_DOF, start_v)
-    u[PITCH] = 0.0
-    v[PITCH] = 0.0
-    a = np.zeros(N_DOF)
-    for i in range(N_DOF):
-        a[i] = -gravity
-    a[PITCH] = 0.0
-    d = np.zeros(N_ELEMENT)
-    f = np.zeros(N_ELEMENT)
-    work = np.zeros(N_ELEMENT)
-    s_fl = s_fr = s_rl = s_rr = s_ea = 0.0
-    fe = 0.0
-    hv = np.empty(N_DOF)
-    d_old = np.empty(N_ELEMENT)
-    f_old = np.empty(N_ELEMENT)
-    stored = np.empty(N_ELEMENT)
-
-    out_u = np.empty((n_samples, N_DOF))
-    out_v = np.empty((n_samples, N_DOF))
-    out_a = np.empty((n_samples, N_DOF))
-    out_delta = np.empty((n_samples, N_ELEMENT))
-    out_force = np.empty((n_samples, N_ELEMENT))
-    out_work = np.empty((n_samples, N_ELEMENT))
-    out_stored = np.empty((n_samples, N_ELEMENT))
-    out_plastic = np.empty((n_samples, len(CRUSH_ELEMENTS)))
+    # settling under belt pretension, in the free-falling frame (no gravity, base at rest)
+    if settle_steps > 0:
+        hs = h * SETTLE_SUBSTEPS
+        for e in range(n_el):
+            laws.law_aux(law[e], params[e], hs, aux[e])
+        keep = 1.0 - SETTLE_DAMPING_PER_S * hs
+        _forces(u, v, 0.0, 0.0, ends, levers, law, params, state, aux, d, f, a, inv, trans, 0.0,
+                n_el, n_dof)
+        for _ in range(settle_steps):
+            for i in range(n_dof):
+                hv[i] = (v[i] + 0.5 * hs * a[i]) * keep
+                u[i] += hs * hv[i]
+            _forces(u, hv, 0.0, 0.0, ends, levers, law, params, state, aux, d, f, a, inv, trans,
+                    0.0, n_el, n_dof)
+            for i in range(n_dof):
+                v[i] = hv[i] + 0.5 * hs * a[i]
+        for e in range(n_el):
+            stored0[e] = laws.law_stored(law[e], params[e], d[e], f[e], state[e])
+    for e in range(n_el):
+        laws.law_aux(law[e], params[e], h, aux[e])
+    start_u, start_v, held_u, hold_steps = start[0], start[1], start[2], int(start[3])
+    for i in range(n_dof):
+        if trans[i] > 0.0:
+            u[i] += start_u
+            v[i] = start_v
+            a[i] = -gravity
+        else:
+            v[i] = 0.0
+            a[i] = 0.0
+    bu, bv, ba, bsf = base_motion(motion, bp, t0 + hold_steps * h, gravity)
+    # forces of the start state (non-zero only under pretension)
+    for e in range(n_el):
+        f_old[e] = f[e]
+    _forces(u, v, bu, bv, ends, levers, law, params, state, aux, d, f, a, inv, trans, gravity,
+            n_el, n_dof)
+    base_work = 0.0
     step = 0
     for s in range(n_samples):
         if s > 0:
@@ -210,110 +338,117 @@ def run_kernel(mass: np.ndarray, lever: np.ndarray, linear: np.ndarray, crush: n
                 step += 1
                 if step <= hold_steps:
                     continue
-                for i in range(N_DOF):
+                t = t0 + step * h
+                bu_old = bu
+                bu, bv, ba, bsf = base_motion(motion, bp, t, gravity)
+                bhv = base_motion(motion, bp, t - 0.5 * h, gravity)[1]
+                for i in range(n_dof):
                     hv[i] = v[i] + 0.5 * h * a[i]
                     u[i] += h * hv[i]
-                for e in range(N_ELEMENT):
+                for e in range(n_el):
                     d_old[e] = d[e]
                     f_old[e] = f[e]
-                floor_f = u[FLOOR] + xf * u[PITCH]
-                floor_r = u[FLOOR] + xr * u[PITCH]
-                floor_s = u[FLOOR] + xs * u[PITCH]
-                floor_k = u[FLOOR] + xk * u[PITCH]
-                rate_f = hv[CARRIAGE] - hv[FLOOR] - xf * hv[PITCH]
-                rate_r = hv[CARRIAGE] - hv[FLOOR] - xr * hv[PITCH]
-
-                d[GROUND] = -u[CARRIAGE]
-                f[GROUND] = el.contact_force(d[GROUND], -hv[CARRIAGE], k_g, c_g)
-                d[COLUMN_FL] = u[CARRIAGE] - floor_f
-                f[COLUMN_FL], s_fl = el.crush_force(d[COLUMN_FL], rate_f, s_fl, p_fl)
-                d[COLUMN_FR] = d[COLUMN_FL]
-                f[COLUMN_FR], s_fr = el.crush_force(d[COLUMN_FR], rate_f, s_fr, p_fr)
-                d[COLUMN_RL] = u[CARRIAGE] - floor_r
-                f[COLUMN_RL], s_rl = el.crush_force(d[COLUMN_RL], rate_r, s_rl, p_rl)
-                d[COLUMN_RR] = d[COLUMN_RL]
-                f[COLUMN_RR], s_rr = el.crush_force(d[COLUMN_RR], rate_r, s_rr, p_rr)
-                d[SEAT_EA] = floor_s - u[BUCKET]
-                f[SEAT_EA], s_ea = el.crush_force(
-                    d[SEAT_EA], hv[FLOOR] + xs * hv[PITCH] - hv[BUCKET], s_ea, p_ea)
-                d[SEAT_PAN] = u[BUCKET] - u[PAN]
-                f[SEAT_PAN] = el.spring_damper_force(d[SEAT_PAN], hv[BUCKET] - hv[PAN],
-                                                     k_pan, c_pan)
-                d[CUSHION] = u[PAN] - u[FLESH]
-                f[CUSHION], fe = el.qlv_step(d[CUSHION], fe, history, qlv, weights, decay, ramp)
-                d[BUTTOCK] = u[FLESH] - u[PELVIS]
-                f[BUTTOCK] = el.spring_damper_force(d[BUTTOCK], hv[FLESH] - hv[PELVIS],
-                                                    k_bt, c_bt)
-                d[LUMBAR] = u[PELVIS] - u[TORSO]
-                f[LUMBAR] = el.spring_damper_force(d[LUMBAR], hv[PELVIS] - hv[TORSO], k_lu, c_lu)
-                d[NECK] = u[TORSO] - u[HEAD]
-                f[NECK] = el.spring_damper_force(d[NECK], hv[TORSO] - hv[HEAD], k_nk, c_nk)
-                d[HIP] = u[LEGS] - u[PELVIS]
-                f[HIP] = el.spring_damper_force(d[HIP], hv[LEGS] - hv[PELVIS], k_hp, c_hp)
-                d[FEET] = floor_k - u[LEGS]
-                f[FEET] = el.contact_force(d[FEET], hv[FLOOR] + xk * hv[PITCH] - hv[LEGS],
-                                           k_ft, c_ft)
-                # belt stretch (+ as the torso slides down the backrest): the shoulder straps
-                # run back over the shoulders to anchors behind the backrest, so they only pull
-                # the torso up, once the slack is taken up
-                d[SHOULDER_BELT] = u[BUCKET] - u[TORSO]
-                f[SHOULDER_BELT] = el.contact_force(d[SHOULDER_BELT] - belt_slack,
-                                                    hv[BUCKET] - hv[TORSO], k_sb, c_sb)
-
-                front = f[COLUMN_FL] + f[COLUMN_FR]
-                rear = f[COLUMN_RL] + f[COLUMN_RR]
-                a[CARRIAGE] = (f[GROUND] - front - rear) * inv[CARRIAGE] - gravity
-                a[FLOOR] = (front + rear - f[SEAT_EA] - f[FEET]) * inv[FLOOR] - gravity
-                a[PITCH] = (xf * front + xr * rear - xs * f[SEAT_EA] - xk * f[FEET]) * inv[PITCH]
-                a[BUCKET] = (f[SEAT_EA] - f[SEAT_PAN] - f[SHOULDER_BELT]) * inv[BUCKET] - gravity
-                a[PAN] = (f[SEAT_PAN] - f[CUSHION]) * inv[PAN] - gravity
-                a[FLESH] = (f[CUSHION] - f[BUTTOCK]) * inv[FLESH] - gravity
-                a[PELVIS] = (f[BUTTOCK] + f[HIP] - f[LUMBAR]) * inv[PELVIS] - gravity
-                a[TORSO] = (f[LUMBAR] + f[SHOULDER_BELT] - f[NECK]) * inv[TORSO] - gravity
-                a[HEAD] = f[NECK] * inv[HEAD] - gravity
-                a[LEGS] = (f[FEET] - f[HIP]) * inv[LEGS] - gravity
-                for i in range(N_DOF):
+                _forces(u, hv, bu, bhv, ends, levers, law, params, state, aux, d, f, a, inv,
+                        trans, gravity, n_el, n_dof)
+                for i in range(n_dof):
                     v[i] = hv[i] + 0.5 * h * a[i]
-                for e in range(N_ELEMENT):
-                    work[e] += 0.5 * (f[e] + f_old[e]) * (d[e] - d_old[e])
+                for e in range(n_el):
+                    mean = 0.5 * (f[e] + f_old[e])
+                    work[e] += mean * (d[e] - d_old[e])
+                    if ends[e, 0] < 0:
+                        base_work += mean * (bu - bu_old)
+                    elif ends[e, 2] < 0:
+                        base_work -= mean * (bu - bu_old)
         held = step < hold_steps
-        plastic = (s_fl, s_fr, s_rl, s_rr, s_ea)
-        for e in range(N_ELEMENT):
-            stored[e] = 0.5 * linear[e, 0] * d[e] * d[e]
-        stored[GROUND] = stored[GROUND] if d[GROUND] > 0.0 else 0.0
-        stored[FEET] = stored[FEET] if d[FEET] > 0.0 else 0.0
-        belt_stretch = d[SHOULDER_BELT] - belt_slack
-        stored[SHOULDER_BELT] = 0.5 * k_sb * belt_stretch * belt_stretch if belt_stretch > 0.0 \
-            else 0.0
-        for row in range(len(CRUSH_ELEMENTS)):
-            e = CRUSH_ELEMENTS[row]
-            stored[e] = el.crush_stored_energy(f[e], crush[row])
-            out_plastic[s, row] = plastic[row]
-        # the cushion's recoverable energy: its long-time elastic law G∞·Fe
-        stored[CUSHION] = qlv[el.QLV_G_INF] * el.qlv_elastic_energy(d[CUSHION], qlv)
-        for i in range(N_DOF):
-            # a body still held before release does not move (its accelerometer reads 1 g)
-            out_u[s, i] = (0.0 if i == PITCH else held_u) if held else u[i]
-            out_v[s, i] = 0.0 if held else v[i]
-            out_a[s, i] = 0.0 if held else a[i]
-        for e in range(N_ELEMENT):
-            out_delta[s, e] = d[e]
-            out_force[s, e] = f[e]
-            out_work[s, e] = work[e]
-            out_stored[s, e] = stored[e]
-    return out_u, out_v, out_a, out_delta, out_force, out_work, out_stored, out_plastic
+        if held:
+            bsf = gravity
+        kinetic = 0.0
+        leapfrog = 0.0
+        potential = 0.0
+        for i in range(n_dof):
+            ui = (held_u * trans[i]) if held else u[i]
+            vi = 0.0 if held else v[i]
+            ai = 0.0 if held else a[i]
+            kinetic += 0.5 * mass[i] * vi * vi
+            leapfrog += 0.125 * mass[i] * h * h * ai * ai
+            potential += gravity * mass[i] * ui * trans[i]
+            if full:
+                out_u[s, i] = ui
+                out_v[s, i] = vi
+                out_a[s, i] = ai
+        stored = 0.0
+        total_work = 0.0
+        for e in range(n_el):
+            st = laws.law_stored(law[e], params[e], d[e], f[e], state[e])
+            stored += st
+            total_work += work[e] + stored0[e]
+            if full:
+                out_d[s, e] = d[e]
+                out_f[s, e] = f[e]
+                out_w[s, e] = work[e] + stored0[e]
+                out_st[s, e] = st
+                out_state[s, e] = state[e, 0]
+        out_energy[s, 0] = kinetic
+        out_energy[s, 1] = leapfrog
+        out_energy[s, 2] = potential
+        out_energy[s, 3] = stored
+        out_energy[s, 4] = total_work
+        out_energy[s, 5] = base_work
+        for k in range(s_kind.size):
+            kind = s_kind[k]
+            if kind == SENSE_BODY:
+                z, p = s_index[k, 0], s_index[k, 1]
+                acc = 0.0 if held else a[z] + (s_x[k] * a[p] if p >= 0 else 0.0)
+                out_sense[s, k] = acc + gravity
+            elif kind == SENSE_FORCE:
+                out_sense[s, k] = f[s_index[k, 0]]
+            elif kind == SENSE_STROKE:
+                out_sense[s, k] = d[s_index[k, 0]]
+            else:
+                out_sense[s, k] = bsf
+
+
+@njit(cache=True, parallel=True)
+def run_kernel(mass, params, bp, start, settle_steps, trans, ends, levers, law, s_kind, s_index,
+               s_x, motion, gravity, h, substeps, n_samples, t0, full):
+    """Integrate ``V`` variants (leading axis of ``mass``, ``params``, ``bp``, ``start``,
+    ``settle_steps``); returns sensors (V, S, K), energy terms (V, S, N_ENERGY) and, when
+    ``full``, the state per sample (else empty arrays)."""
+    n_var = mass.shape[0]
+    n_dof = mass.shape[1]
+    n_el = law.size
+    out_sense = np.empty((n_var, n_samples, s_kind.size))
+    out_energy = np.empty((n_var, n_samples, N_ENERGY))
+    rows = n_samples if full else 0
+    out_u = np.empty((n_var, rows, n_dof))
+    out_v = np.empty((n_var, rows, n_dof))
+    out_a = np.empty((n_var, rows, n_dof))
+    out_d = np.empty((n_var, rows, n_el))
+    out_f = np.empty((n_var, rows, n_el))
+    out_w = np.empty((n_var, rows, n_el))
+    out_st = np.empty((n_var, rows, n_el))
+    out_state = np.empty((n_var, rows, n_el))
+    for j in prange(n_var):
+        _run_one(mass[j], params[j], bp[j], start[j], settle_steps[j], trans, ends, levers, law,
+                 s_kind, s_index, s_x, motion, gravity, h, substeps, n_samples, t0, full,
+                 out_sense[j], out_energy[j], out_u[j], out_v[j], out_a[j], out_d[j], out_f[j],
+                 out_w[j], out_st[j], out_state[j])
+    return out_sense, out_energy, out_u, out_v, out_a, out_d, out_f, out_w, out_st, out_state
 
 
 @dataclass(frozen=True)
 class RawResult:
-    """Per-sample model state: rows are samples at ``t0 + k/fs``.
+    """Per-sample model state of one variant: rows are samples at ``t0 + k/fs``.
 
-    ``acceleration`` is the kinematic acceleration (m/s², rad/s² for the pitch);
-    ``work`` the work done on each element since the start, ``stored`` its recoverable energy.
-    """
+    ``sensors`` (S, K) in the order of ``model.topology.channels``; ``energy`` (S, N_ENERGY);
+    with ``full``: ``displacement``/``velocity``/``acceleration`` (S, n_dof; kinematic, m/s²,
+    rad/s² for a pitch), ``delta``/``force``/``work``/``stored``/``plastic`` (S, E) per element
+    (``plastic`` the first state value: plastic set of a crush element)."""
 
     t0: float
     fs: float
+    sensors: np.ndarray
+    energy: np.ndarray
     displacement: np.ndarray
     velocity: np.ndarray
     acceleration: np.ndarray
@@ -323,14 +458,29 @@ class RawResult:
     stored: np.ndarray
     plastic: np.ndarray
     model: ModelArrays
+    variant: int = 0
+
+    def element(self, name: str) -> int:
+        return self.model.topology.element_names.index(name)
+
+    def body(self, name: str) -> int:
+        """z DOF of body ``name``."""
+        topo = self.model.topology
+        return int(topo.body_dof[topo.body_names.index(name)])
 
 
-def integrate(scenario: Scenario, substeps: int | None = None) -> RawResult:
-    """Run the model of ``scenario`` over its record window (no DAQ, no summary)."""
-    m = assemble(scenario, substeps)
-    outputs = run_kernel(m.mass, m.lever, m.linear, m.crush, m.qlv, m.prony_weights,
-                         m.prony_taus, m.gravity, m.step_s, m.substeps, m.n_samples,
-                         m.hold_steps, m.start_u, m.start_v, m.height_m, m.belt_slack_m)
-    fs = scenario.get("record.fs_hz")
-    t0 = -round(scenario.get("record.pretrigger_s") * fs) / fs
-    return RawResult(t0, fs, *outputs, m)
+def run_model(m: ModelArrays, full: bool = True) -> list[RawResult]:
+    """Run every variant of ``m``; one :class:`RawResult` each."""
+    t = m.topology
+    v = m.variants
+    out = run_kernel(np.stack([x.mass for x in v]), np.stack([x.params for x in v]),
+                     np.stack([x.base for x in v]), np.stack([x.start for x in v]),
+                     np.array([x.settle_steps for x in v], dtype=np.int64), t.translational,
+                     t.ends, t.levers, t.law, t.sensor_kind, t.sensor_index, t.sensor_x,
+                     t.motion, m.gravity, m.step_s, m.substeps, m.n_samples, m.t0, full)
+    return [RawResult(m.t0, m.fs, *(arr[j] for arr in out), m, j) for j in range(len(v))]
+
+
+def integrate(scenario: Scenario, substeps: int | None = None, full: bool = True) -> RawResult:
+    """Run the model of ``scenario`` over its record window (no DAQ)."""
+    return run_model(assemble(scenario, substeps), full)[0]

@@ -1,138 +1,108 @@
-"""Scenario files: loading, validation and ``PATH=VALUE`` overrides.
+"""Scenario files: a rig as data, its validation and ``PATH=VALUE`` overrides.
 
-A scenario is a nested YAML mapping in SI units (see ``sim_nodes/scenarios/drop-3m05.yaml``).
-Every key is checked against :data:`SCHEMA`; any problem raises :class:`ScenarioError` with a
-one-line message naming the key.
+A scenario is a nested YAML mapping in SI units (``sim_nodes/scenarios/*.yaml``):
+
+* ``base``: the base motion, ``motion: drop`` (free fall from ``height_m`` onto a fixed ground)
+  or ``motion: pulse`` (the base, a carriage, free-falls and is then decelerated by ``pulse``);
+* ``bodies``: name -> ``mass_kg`` (and ``pitch_inertia_kgm2`` for a body that also pitches);
+* ``elements``: name -> ``law`` (one of :data:`laws.LAWS`), ``from`` / ``to`` (bodies or
+  ``base``; ``from`` is the lower end), optional lever arms ``from_x_m`` / ``to_x_m`` on
+  pitching bodies, and the law's parameters;
+* ``sensors``: catalogue channel -> ``body`` (its accelerometer, optional ``x_m``) or
+  ``element`` with ``quantity: force | stroke``;
+* components (:mod:`components`): sections such as ``occupant`` or ``cushion`` with a ``form``
+  that expand into bodies, elements and sensors;
+* ``record`` and ``daq``.
+
+Any problem raises :class:`ScenarioError` with a one-line message naming the key.
 """
 from __future__ import annotations
 
 import copy
-import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from types import MappingProxyType
 from typing import Any
 
 import yaml
 
+from msgs_py.catalogue import CATALOGUE
+from sim_nodes.solver.components import COMPONENTS, expand
+from sim_nodes.solver.laws import LAWS
+from sim_nodes.solver.schema import ScenarioError, check_section, check_value
+
+__all__ = ["Scenario", "ScenarioError", "check_section", "check_value", "load_scenario"]
+
 SCENARIO_DIR = Path(__file__).resolve().parent.parent / "scenarios"
-PRONY_SUM_TOLERANCE = 1e-6
+BASE = "base"  # the pseudo-body of the base (ground, or the prescribed carriage)
 
 
-class ScenarioError(ValueError):
-    """A scenario cannot be loaded: unknown name or key, malformed override, bad value."""
-
-
-def _yaml11_number(value: Any) -> Any:
-    """YAML 1.1 reads ``1e5`` (no dot, no sign) as text; accept it as the number it spells."""
-    if isinstance(value, str):
-        try:
-            return float(value)
-        except ValueError:
-            return value
-    return value
+_DAQ_QUANTITY = {"noise_std": "nonnegative", "offset": "any", "bits": "int:positive",
+                 "full_scale": "positive"}
+RECORD = {"fs_hz": "positive", "substeps": "int:positive", "pretrigger_s": "nonnegative",
+          "duration_s": "positive", "settle_s": "nonnegative"}
+DAQ = {"enabled": "bool", "seed": "int:nonnegative", "acceleration": _DAQ_QUANTITY,
+       "force": _DAQ_QUANTITY, "displacement": _DAQ_QUANTITY}
+BASE_RULES = {"motion": "choice:drop|pulse", "height_m": "nonnegative",
+              "armed_lead_s": "nonnegative"}
+PULSE = {"shape": "choice:half-sine", "peak_g": "positive", "duration_s": "positive",
+         "rise_s": "positive"}
+REPEATS = {"peak_g_cv": "nonnegative", "gap_m_max": "nonnegative"}
+BODY = {"mass_kg": "positive", "pitch_inertia_kgm2": "positive"}
+ELEMENT_COMMON = {"law": "str", "from": "str", "to": "str", "from_x_m": "any", "to_x_m": "any",
+                  "family": "str"}
+SENSOR = {"body": "str", "x_m": "any", "element": "str", "quantity": "choice:force|stroke"}
+TOP_LEVEL = ("name", "description", "family", "base", "pulse", "bodies", "elements", "sensors",
+             "record", "daq", "repeats")
 
 
 @dataclass(frozen=True)
-class Rule:
-    """Type and admissible range of one leaf parameter."""
-
-    kind: str  # "float" | "int" | "bool" | "str" | "floats"
-    bound: str = "any"  # "any" | "positive" | "nonnegative" | "fraction" (open interval 0..1)
-
-    def check(self, path: str, value: Any) -> Any:
-        if self.kind == "str":
-            if not isinstance(value, str):
-                raise ScenarioError(f"{path}: expected text, got {value!r}")
-            return value
-        if self.kind == "bool":
-            if not isinstance(value, bool):
-                raise ScenarioError(f"{path}: expected true/false, got {value!r}")
-            return value
-        if self.kind == "floats":
-            if not isinstance(value, (list, tuple)) or not value:
-                raise ScenarioError(f"{path}: expected a non-empty list of numbers, got {value!r}")
-            return tuple(self._number(f"{path}[{i}]", v) for i, v in enumerate(value))
-        if self.kind == "int":
-            value = _yaml11_number(value)
-            if isinstance(value, bool) or not isinstance(value, (int, float)) \
-                    or float(value) != int(value):
-                raise ScenarioError(f"{path}: expected an integer, got {value!r}")
-            number = int(value)
-            self._bounded(path, number)
-            return number
-        return self._number(path, value)
-
-    def _number(self, path: str, value: Any) -> float:
-        value = _yaml11_number(value)
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise ScenarioError(f"{path}: expected a number, got {value!r}")
-        number = float(value)
-        if not math.isfinite(number):
-            raise ScenarioError(f"{path}: expected a finite number, got {value!r}")
-        self._bounded(path, number)
-        return number
-
-    def _bounded(self, path: str, number: float) -> None:
-        if self.bound == "positive" and not number > 0:
-            raise ScenarioError(f"{path}: must be > 0, got {number:g}")
-        if self.bound == "nonnegative" and not number >= 0:
-            raise ScenarioError(f"{path}: must be >= 0, got {number:g}")
-        if self.bound == "fraction" and not 0 < number < 1:
-            raise ScenarioError(f"{path}: must lie strictly between 0 and 1, got {number:g}")
+class Body:
+    name: str
+    mass_kg: float
+    pitch_inertia_kgm2: float | None = None
 
 
-POS = Rule("float", "positive")
-NONNEG = Rule("float", "nonnegative")
-FRAC = Rule("float", "fraction")
-ANY = Rule("float")
-INT_POS = Rule("int", "positive")
+@dataclass(frozen=True)
+class Element:
+    name: str
+    law: str
+    lower: str  # body name or BASE
+    upper: str
+    lower_x_m: float
+    upper_x_m: float
+    family: str
+    params: Mapping[str, Any]
 
-_CRUSH = {"stiffness_npm": POS, "peak_n": POS, "plateau_n": POS, "plateau_rise_n": NONNEG,
-          "peak_decay_m": POS,
-          "rate_factor": Rule("float", "positive"), "rate_speed_mps": POS,
-          "densification_stiffness_npm": POS}
-_SPRING = {"stiffness_npm": POS, "damping_nspm": NONNEG}
-_DAQ_QUANTITY = {"noise_std": NONNEG, "offset": ANY, "bits": INT_POS, "full_scale": POS}
 
-SCHEMA: dict[str, Any] = {
-    "name": Rule("str"),
-    "description": Rule("str"),
-    "drop": {"height_m": NONNEG, "armed_lead_s": NONNEG},
-    "ground": dict(_SPRING),
-    "carriage": {"mass_kg": POS},
-    "subfloor": {
-        "front_x_m": ANY, "rear_x_m": ANY,
-        "columns": {**_CRUSH, "height_m": POS, "densification_fraction": FRAC},
-        "force_scale": {"fl": POS, "fr": POS, "rl": POS, "rr": POS},
-    },
-    "floor": {"mass_kg": POS, "pitch_inertia_kgm2": POS, "seat_x_m": ANY, "feet_x_m": ANY},
-    "seat": {
-        "bucket_mass_kg": POS, "pan_mass_kg": POS,
-        "pan": dict(_SPRING),
-        "ea": {**_CRUSH, "stroke_m": POS},
-        "shoulder_belt": {**_SPRING, "slack_m": NONNEG},
-    },
-    "cushion": {
-        "thickness_m": POS,
-        "elastic": {"exponential_a_n": NONNEG, "exponential_b_per_m": NONNEG,
-                    "polynomial_coefficients": Rule("floats"), "densification_n": NONNEG,
-                    "strain_cap": FRAC},
-        "prony": {"g_inf": Rule("float", "nonnegative"), "weights": Rule("floats"),
-                  "tau_s": Rule("floats")},
-    },
-    "atd": {
-        "mass_kg": POS, "upper_torso_kg": POS, "head_kg": POS, "legs_kg": POS,
-        "buttock_flesh_kg": POS,
-        "buttock": dict(_SPRING), "lumbar": dict(_SPRING), "neck": dict(_SPRING),
-        "hip": dict(_SPRING), "feet": dict(_SPRING),
-    },
-    "record": {"fs_hz": POS, "substeps": INT_POS, "pretrigger_s": NONNEG, "duration_s": POS},
-    "daq": {"enabled": Rule("bool"), "seed": Rule("int", "nonnegative"),
-            "acceleration": dict(_DAQ_QUANTITY), "force": dict(_DAQ_QUANTITY),
-            "displacement": dict(_DAQ_QUANTITY)},
-}
+@dataclass(frozen=True)
+class Sensor:
+    channel: str
+    kind: str  # "acceleration" (of a body or the base) | "force" | "stroke" (of an element)
+    target: str
+    x_m: float = 0.0
+
+
+@dataclass(frozen=True)
+class Rig:
+    """The expanded rig: what the kernel is assembled from."""
+
+    bodies: tuple[Body, ...]
+    elements: tuple[Element, ...]
+    sensors: tuple[Sensor, ...]
+    motion: str
+    height_m: float
+    pulse: Mapping[str, float] | None
+
+    def element(self, name: str) -> Element:
+        return next(e for e in self.elements if e.name == name)
+
+    def element_index(self, name: str) -> int:
+        return [e.name for e in self.elements].index(name)
+
+    def body_index(self, name: str) -> int:
+        return [b.name for b in self.bodies].index(name)
 
 
 def _freeze(value: Any) -> Any:
@@ -153,14 +123,16 @@ def _thaw(value: Any) -> Any:
 
 @dataclass(frozen=True)
 class Scenario:
-    """A validated, read-only scenario.  ``params`` is the nested mapping (SI units)."""
+    """A validated, read-only scenario: ``params`` is the nested mapping (SI units) as written,
+    ``rig`` its expansion into bodies, elements and sensors."""
 
     name: str
     description: str
     params: Mapping[str, Any]
+    rig: Rig = field(compare=False, repr=False)
 
     def get(self, path: str) -> Any:
-        """Value at a dotted path, e.g. ``scenario.get("seat.ea.plateau_n")``."""
+        """Value at a dotted path, e.g. ``scenario.get("elements.seat_ea.plateau_n")``."""
         node: Any = self.params
         for part in path.split("."):
             if not isinstance(node, Mapping) or part not in node:
@@ -171,6 +143,13 @@ class Scenario:
     def __getitem__(self, path: str) -> Any:
         return self.get(path)
 
+    def has(self, path: str) -> bool:
+        try:
+            self.get(path)
+        except ScenarioError:
+            return False
+        return True
+
     def to_dict(self) -> dict[str, Any]:
         """Plain nested dict (lists for sequences), suitable for YAML/JSON."""
         return _thaw(self.params)
@@ -180,101 +159,186 @@ class Scenario:
         return validate_scenario(apply_overrides(self.to_dict(), overrides))
 
 
-def _check(node: Any, schema: Mapping[str, Any], prefix: str) -> dict[str, Any]:
+def _check_element(name: str, node: Any, known_bodies: set[str]) -> tuple[dict, Element]:
+    prefix = f"elements.{name}."
     if not isinstance(node, Mapping):
-        raise ScenarioError(f"{prefix or 'scenario'}: expected a mapping, got {node!r}")
-    for key in node:
-        if key not in schema:
-            raise ScenarioError(f"unknown key {prefix + str(key)!r}")
-    checked: dict[str, Any] = {}
-    for key, rule in schema.items():
-        path = prefix + key
-        if key not in node:
-            raise ScenarioError(f"missing key {path!r}")
-        if isinstance(rule, Rule):
-            checked[key] = rule.check(path, node[key])
-        else:
-            checked[key] = _check(node[key], rule, path + ".")
-    return checked
+        raise ScenarioError(f"elements.{name}: expected a mapping, got {node!r}")
+    law_name = node.get("law")
+    if law_name not in LAWS:
+        raise ScenarioError(f"{prefix}law: unknown law {law_name!r} (known: {', '.join(LAWS)})")
+    law = LAWS[law_name]
+    rules = {**ELEMENT_COMMON, **law.keys}
+    optional = {"from_x_m": 0.0, "to_x_m": 0.0, "family": name, **(law.optional or {})}
+    checked = check_section(node, rules, prefix, optional)
+    for end in ("from", "to"):
+        if checked[end] != BASE and checked[end] not in known_bodies:
+            raise ScenarioError(f"{prefix}{end}: unknown body {checked[end]!r}")
+    if checked["from"] == checked["to"]:
+        raise ScenarioError(f"elements.{name}: connects {checked['from']!r} to itself")
+    problem = law.check(checked)
+    if problem:
+        raise ScenarioError(prefix + problem)
+    params = {k: checked[k] for k in law.keys}
+    element = Element(name, law_name, checked["from"], checked["to"], checked["from_x_m"],
+                      checked["to_x_m"], checked["family"], MappingProxyType(params))
+    return checked, element
 
 
-def _check_consistency(p: dict[str, Any]) -> None:
-    prony = p["cushion"]["prony"]
-    if len(prony["weights"]) != len(prony["tau_s"]):
-        raise ScenarioError("cushion.prony: weights and tau_s differ in length")
-    if any(w < 0 for w in prony["weights"]):
-        raise ScenarioError("cushion.prony.weights: must be >= 0")
-    if any(t <= 0 for t in prony["tau_s"]):
-        raise ScenarioError("cushion.prony.tau_s: every time constant must be > 0")
-    total = prony["g_inf"] + sum(prony["weights"])
-    if abs(total - 1.0) > PRONY_SUM_TOLERANCE:
-        raise ScenarioError(f"cushion.prony: g_inf + sum(weights) must be 1, got {total:.6g}")
-    if len(p["cushion"]["elastic"]["polynomial_coefficients"]) != 3:
-        raise ScenarioError("cushion.elastic.polynomial_coefficients: expected 3 values (c1, c2, c3)")
-    if any(c < 0 for c in p["cushion"]["elastic"]["polynomial_coefficients"]):
-        raise ScenarioError("cushion.elastic.polynomial_coefficients: must be >= 0")
-    elastic = p["cushion"]["elastic"]
-    if elastic["exponential_a_n"] * elastic["exponential_b_per_m"] == 0 \
-            and elastic["polynomial_coefficients"][0] == 0:
-        raise ScenarioError("cushion.elastic: the law has no initial stiffness "
-                            "(set exponential_a_n and _b_per_m, or polynomial c1)")
-    atd = p["atd"]
-    segments = atd["upper_torso_kg"] + atd["head_kg"] + atd["legs_kg"] + atd["buttock_flesh_kg"]
-    if segments >= atd["mass_kg"]:
-        raise ScenarioError(f"atd.mass_kg: {atd['mass_kg']:g} kg leaves no pelvis mass after the "
-                            f"other segments ({segments:g} kg)")
-    for part in ("subfloor.columns", "seat.ea"):
-        section = p[part.split(".")[0]][part.split(".")[1]]
-        if section["peak_n"] < section["plateau_n"]:
-            raise ScenarioError(f"{part}.peak_n: initiation peak below the plateau")
-        if section["peak_n"] - section["plateau_n"] >= section["stiffness_npm"] * section["peak_decay_m"]:
-            raise ScenarioError(f"{part}.peak_decay_m: the drop from peak to plateau is steeper "
-                                f"than the elastic stiffness (unstable softening)")
-        if section["rate_factor"] < 1.0:
-            raise ScenarioError(f"{part}.rate_factor: must be >= 1 (dynamic over static)")
-    if p["subfloor"]["front_x_m"] <= p["subfloor"]["rear_x_m"]:
-        raise ScenarioError("subfloor.front_x_m: must lie ahead of subfloor.rear_x_m")
-    for quantity in ("acceleration", "force", "displacement"):
-        if p["daq"][quantity]["bits"] > 32:
-            raise ScenarioError(f"daq.{quantity}.bits: at most 32")
+def _check_sensor(channel: str, node: Any, bodies: set[str], elements: set[str]) -> Sensor:
+    prefix = f"sensors.{channel}"
+    if channel not in CATALOGUE:
+        raise ScenarioError(f"{prefix}: not a catalogue channel")
+    quantity = CATALOGUE[channel].quantity
+    if not isinstance(node, Mapping):
+        raise ScenarioError(f"{prefix}: expected a mapping, got {node!r}")
+    checked = check_section(node, SENSOR, prefix + ".",
+                            {"body": None, "x_m": 0.0, "element": None, "quantity": None})
+    checked = {"body": None, "element": None, "quantity": None, **checked}
+    if (checked["body"] is None) == (checked["element"] is None):
+        raise ScenarioError(f"{prefix}: name exactly one of body or element")
+    if checked["body"] is not None:
+        if checked["body"] != BASE and checked["body"] not in bodies:
+            raise ScenarioError(f"{prefix}.body: unknown body {checked['body']!r}")
+        if quantity != "acceleration":
+            raise ScenarioError(f"{prefix}: a body gives an acceleration, {channel} is a "
+                                f"{quantity}")
+        return Sensor(channel, "acceleration", checked["body"], checked["x_m"])
+    if checked["element"] not in elements:
+        raise ScenarioError(f"{prefix}.element: unknown element {checked['element']!r}")
+    wanted = {"force": "force", "displacement": "stroke"}.get(quantity)
+    if checked["quantity"] != wanted:
+        raise ScenarioError(f"{prefix}.quantity: {channel} is a {quantity}, give quantity: "
+                            f"{wanted}")
+    return Sensor(channel, wanted, checked["element"])
 
 
 def validate_scenario(data: Mapping[str, Any]) -> Scenario:
-    """Check a nested mapping against :data:`SCHEMA` and the cross-field rules."""
-    checked = _check(data, SCHEMA, "")
-    _check_consistency(checked)
-    return Scenario(checked["name"], checked["description"], _freeze(checked))
+    """Check a nested mapping and expand it into a :class:`Rig`."""
+    if not isinstance(data, Mapping):
+        raise ScenarioError("scenario: expected a mapping")
+    for key in data:
+        if key not in TOP_LEVEL and key not in COMPONENTS:
+            raise ScenarioError(f"unknown key {key!r}")
+    for key in ("name", "base", "bodies", "elements", "sensors", "record", "daq"):
+        if key not in data:
+            raise ScenarioError(f"missing key {key!r}")
+    checked: dict[str, Any] = {"name": check_value("name", "str", data["name"]),
+                               "description": check_value("description", "str",
+                                                          data.get("description", ""))}
+    if "family" in data:
+        checked["family"] = check_value("family", "str", data["family"])
+    base = check_section(data["base"], BASE_RULES, "base.", {"height_m": 0.0, "armed_lead_s": 0.0})
+    checked["base"] = base
+    pulse = None
+    if base["motion"] == "pulse":
+        if "pulse" not in data:
+            raise ScenarioError("missing key 'pulse' (base.motion is pulse)")
+        pulse = check_section(data["pulse"], PULSE, "pulse.", {"shape": "half-sine", "rise_s": None})
+        if pulse.get("rise_s") is None:
+            pulse["rise_s"] = 0.5 * pulse["duration_s"]
+        if not pulse["rise_s"] < pulse["duration_s"]:
+            raise ScenarioError(f"pulse.rise_s: must be shorter than pulse.duration_s, got "
+                                f"{pulse['rise_s']:g}")
+        checked["pulse"] = pulse
+    elif "pulse" in data:
+        raise ScenarioError("pulse: only with base.motion: pulse")
+    if "repeats" in data:
+        checked["repeats"] = check_section(data["repeats"], REPEATS, "repeats.")
+    checked["record"] = check_section(data["record"], RECORD, "record.", {"settle_s": 0.3})
+    checked["daq"] = check_section(data["daq"], DAQ, "daq.")
+    for quantity in ("acceleration", "force", "displacement"):
+        if checked["daq"][quantity]["bits"] > 32:
+            raise ScenarioError(f"daq.{quantity}.bits: at most 32")
 
+    raw_bodies = data["bodies"]
+    if not isinstance(raw_bodies, Mapping) or not raw_bodies:
+        raise ScenarioError("bodies: expected a mapping of at least one body")
+    bodies_checked = {name: check_section(node, BODY, f"bodies.{name}.",
+                                          {"pitch_inertia_kgm2": None})
+                      for name, node in raw_bodies.items()}
+    for name in bodies_checked:
+        if name == BASE or not isinstance(name, str):
+            raise ScenarioError(f"bodies.{name}: reserved or invalid body name")
+    checked["bodies"] = bodies_checked
+    for name in COMPONENTS:
+        if name in data:
+            checked[name] = COMPONENTS[name].check(data[name])
+    extra_bodies, extra_elements, extra_sensors, aliases = expand(checked)
+    all_bodies = {**bodies_checked, **extra_bodies}
 
-def _leaf_rule(path: str) -> Rule:
-    node: Any = SCHEMA
-    for part in path.split("."):
-        if not isinstance(node, dict) or part not in node:
-            raise ScenarioError(f"unknown key {path!r}")
-        node = node[part]
-    if not isinstance(node, Rule):
-        raise ScenarioError(f"{path!r} is a section, not a parameter")
-    return node
+    def resolve(node: Mapping, key: str) -> Mapping:
+        if isinstance(node, Mapping) and isinstance(node.get(key), str) and node[key] in aliases:
+            node = dict(node)
+            node[key] = aliases[node[key]]
+        return node
+
+    raw_elements = data["elements"]
+    if not isinstance(raw_elements, Mapping):
+        raise ScenarioError("elements: expected a mapping")
+    elements_checked: dict[str, Any] = {}
+    elements: list[Element] = []
+    for name, node in list(raw_elements.items()) + list(extra_elements.items()):
+        node = resolve(resolve(node, "from"), "to")
+        section, element = _check_element(name, node, set(all_bodies))
+        if name in raw_elements:
+            section.update({k: raw_elements[name][k] for k in ("from", "to")})
+            elements_checked[name] = section
+        elements.append(element)
+    checked["elements"] = elements_checked
+    connected = {e.lower for e in elements} | {e.upper for e in elements}
+    for name in all_bodies:
+        if name not in connected:
+            raise ScenarioError(f"bodies.{name}: connected to nothing")
+    if BASE not in connected:
+        raise ScenarioError("elements: nothing connects the rig to the base")
+    if base["motion"] == "drop" and not base["height_m"] >= 0:
+        raise ScenarioError("base.height_m: must be >= 0")
+
+    raw_sensors = data["sensors"]
+    if not isinstance(raw_sensors, Mapping) or not (raw_sensors or extra_sensors):
+        raise ScenarioError("sensors: expected a mapping of at least one channel")
+    element_names = {e.name for e in elements}
+    sensors = []
+    for channel, node in list(raw_sensors.items()) + list(extra_sensors.items()):
+        sensors.append(_check_sensor(channel, resolve(node, "body"), set(all_bodies),
+                                     element_names))
+    if len({s.channel for s in sensors}) != len(sensors):
+        raise ScenarioError("sensors: a channel is bound twice")
+    checked["sensors"] = {k: dict(v) for k, v in raw_sensors.items()}
+    rig = Rig(tuple(Body(n, b["mass_kg"], b.get("pitch_inertia_kgm2"))
+                    for n, b in all_bodies.items()),
+              tuple(elements), tuple(sensors), base["motion"],
+              base["height_m"], MappingProxyType(pulse) if pulse else None)
+    return Scenario(checked["name"], checked["description"], _freeze(checked), rig)
 
 
 def apply_overrides(data: Mapping[str, Any], overrides: Sequence[str]) -> dict[str, Any]:
-    """Copy of ``data`` with each ``"dotted.path=value"`` applied (value parsed as YAML)."""
+    """Copy of ``data`` with each ``"dotted.path=value"`` applied (value parsed as YAML); the
+    result still has to pass :func:`validate_scenario`, which names any bad key or value."""
     result = copy.deepcopy(_thaw(data))
     for item in overrides:
         if "=" not in item:
             raise ScenarioError(f"malformed override {item!r}: expected PATH=VALUE")
         path, text = (s.strip() for s in item.split("=", 1))
-        rule = _leaf_rule(path)
         try:
             value = yaml.safe_load(text) if text else None
         except yaml.YAMLError:
             raise ScenarioError(f"{path}: cannot parse value {text!r}") from None
-        value = rule.check(path, value)
-        node = result
+        node: Any = result
         parts = path.split(".")
-        for part in parts[:-1]:
-            node = node.setdefault(part, {})
-        node[parts[-1]] = value
+        for i, part in enumerate(parts[:-1]):
+            if not isinstance(node, dict) or part not in node or not isinstance(node[part], dict):
+                raise ScenarioError(f"unknown key {path!r}"
+                                    if not isinstance(node, dict) or part not in node
+                                    else f"{'.'.join(parts[:i + 1])!r} is a parameter, not a "
+                                         f"section")
+            node = node[part]
+        leaf = parts[-1]
+        if isinstance(node.get(leaf), dict):
+            raise ScenarioError(f"{path!r} is a section, not a parameter")
+        if value is None:
+            raise ScenarioError(f"{path}: missing value")
+        node[leaf] = value
     return result
 
 

@@ -1,0 +1,171 @@
+"""Components: scenario sections with a ``form`` that expand into bodies, elements and sensors.
+
+``occupant`` (forms ``two-mass``, ``multi-segment``) and ``cushion`` (forms ``linear``, ``qlv``,
+``foam``).  An occupant names the bodies other elements attach to through aliases:
+``occupant.seat`` (what sits on the cushion), ``occupant.pelvis`` (lap belt) and
+``occupant.shoulder`` (shoulder straps).  A cushion joins ``seat_body`` (default ``seat_pan``)
+to ``occupant.seat``.  Adding a form: a rules mapping and a build function in :data:`FORMS`.
+"""
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from typing import Any
+
+from sim_nodes.solver.schema import ScenarioError, check_section
+
+SPRING = {"stiffness_npm": "nonnegative", "damping_nspm": "nonnegative"}
+
+
+@dataclass(frozen=True)
+class Form:
+    rules: Mapping[str, Any]
+    build: Callable[[Mapping], tuple[dict, dict, dict, dict]]  # bodies, elements, sensors, aliases
+    optional: Mapping[str, Any] | None = None
+
+
+def _spring(lower: str, upper: str, section: Mapping, family: str) -> dict:
+    return {"law": "spring_damper", "from": lower, "to": upper, "family": family,
+            "stiffness_npm": section["stiffness_npm"], "damping_nspm": section["damping_nspm"]}
+
+
+def _two_mass(s: Mapping) -> tuple[dict, dict, dict, dict]:
+    """The study's component model: pelvis and upper body joined by one spine element."""
+    bodies = {"pelvis": {"mass_kg": s["pelvis_kg"]}, "upper_body": {"mass_kg": s["upper_kg"]}}
+    elements = {"spine": _spring("pelvis", "upper_body", s["spine"], "occupant")}
+    sensors = {"lumbar_fz": {"element": "spine", "quantity": "force"},
+               "chest_az": {"body": "upper_body"}, "pelvis_az": {"body": "pelvis"},
+               "cushion_az": {"body": "pelvis"}}
+    aliases = {"occupant.seat": "pelvis", "occupant.pelvis": "pelvis",
+               "occupant.shoulder": "upper_body"}
+    return bodies, elements, sensors, aliases
+
+
+def _multi_segment(s: Mapping) -> tuple[dict, dict, dict, dict]:
+    """Buttock flesh, pelvis, lumbar spine, thorax and head in a vertical chain; the lumbar load
+    cell is the element between pelvis and lumbar spine."""
+    bodies = {"buttock": {"mass_kg": s["buttock_kg"]}, "pelvis": {"mass_kg": s["pelvis_kg"]},
+              "lumbar": {"mass_kg": s["lumbar_kg"]}, "thorax": {"mass_kg": s["thorax_kg"]},
+              "head": {"mass_kg": s["head_kg"]}}
+    elements = {"buttock_tissue": _spring("buttock", "pelvis", s["buttock"], "occupant"),
+                "lumbar_load_cell": _spring("pelvis", "lumbar", s["lumbar_joint"], "occupant"),
+                "thoracic_spine": _spring("lumbar", "thorax", s["thoracic_spine"], "occupant"),
+                "neck": _spring("thorax", "head", s["neck"], "occupant")}
+    sensors = {"lumbar_fz": {"element": "lumbar_load_cell", "quantity": "force"},
+               "lumbar_az": {"body": "lumbar"}, "chest_az": {"body": "thorax"},
+               "head_az": {"body": "head"}, "pelvis_az": {"body": "pelvis"},
+               "cushion_az": {"body": "buttock"}}
+    aliases = {"occupant.seat": "buttock", "occupant.pelvis": "pelvis",
+               "occupant.shoulder": "thorax"}
+    return bodies, elements, sensors, aliases
+
+
+# Foam families (QLV): elastic law A (e^(B δ/t·t_ref) − 1) stated for a t_ref = 2 in pad under
+# the occupant's seat area, Prony series of its rate sensitivity.  ILLUSTRATIVE: shaped like the
+# study's indenter results (stiffer and less rate-sensitive up the Confor grades; the 1-inch
+# ACES II cushion firmer and thin), not fitted to its data.
+FOAMS: dict[str, dict[str, Any]] = {
+    "aces2-1in": {"a_n": 600.0, "b": 55.0, "g_inf": 0.55, "w": (0.30, 0.15), "tau": (0.004, 0.04)},
+    "confor-c40": {"a_n": 150.0, "b": 60.0, "g_inf": 0.25, "w": (0.50, 0.25), "tau": (0.004, 0.04)},
+    "confor-c42": {"a_n": 250.0, "b": 60.0, "g_inf": 0.28, "w": (0.48, 0.24), "tau": (0.004, 0.04)},
+    "confor-c45": {"a_n": 420.0, "b": 60.0, "g_inf": 0.32, "w": (0.45, 0.23), "tau": (0.004, 0.04)},
+    "confor-c47": {"a_n": 650.0, "b": 60.0, "g_inf": 0.36, "w": (0.42, 0.22), "tau": (0.004, 0.04)},
+}
+FOAM_REFERENCE_THICKNESS_M = 0.0508
+
+
+def _cushion_element(s: Mapping, law: dict) -> tuple[dict, dict, dict, dict]:
+    element = {"from": s["seat_body"], "to": "occupant.seat", "family": "cushion", **law}
+    return {}, {"cushion": element}, {}, {}
+
+
+def _linear_cushion(s: Mapping) -> tuple[dict, dict, dict, dict]:
+    return _cushion_element(s, {"law": "contact", "stiffness_npm": s["stiffness_npm"],
+                                "damping_nspm": s["damping_nspm"], "gap_m": s["gap_m"]})
+
+
+QLV_KEYS = ("thickness_m", "exponential_a_n", "exponential_b_per_m", "polynomial_coefficients",
+            "densification_n", "strain_cap", "bottoming_stiffness_npm", "g_inf", "prony_weights",
+            "prony_tau_s", "gap_m")
+
+
+def _qlv_cushion(s: Mapping) -> tuple[dict, dict, dict, dict]:
+    return _cushion_element(s, {"law": "qlv", **{k: s[k] for k in QLV_KEYS}})
+
+
+def _foam_cushion(s: Mapping) -> tuple[dict, dict, dict, dict]:
+    foam = FOAMS[s["material"]]
+    return _cushion_element(s, {
+        "law": "qlv", "thickness_m": s["thickness_m"], "exponential_a_n": foam["a_n"],
+        "exponential_b_per_m": foam["b"] * FOAM_REFERENCE_THICKNESS_M / s["thickness_m"],
+        "polynomial_coefficients": [0.0, 0.0, 0.0], "densification_n": 2000.0,
+        "strain_cap": 0.9, "bottoming_stiffness_npm": 5.0e7, "g_inf": foam["g_inf"],
+        "prony_weights": list(foam["w"]), "prony_tau_s": list(foam["tau"]), "gap_m": s["gap_m"]})
+
+
+FORMS: dict[str, dict[str, Form]] = {
+    "occupant": {
+        "two-mass": Form({"form": "str", "pelvis_kg": "positive", "upper_kg": "positive",
+                          "spine": SPRING}, _two_mass),
+        "multi-segment": Form({"form": "str", "buttock_kg": "positive", "pelvis_kg": "positive",
+                               "lumbar_kg": "positive", "thorax_kg": "positive",
+                               "head_kg": "positive", "buttock": SPRING, "lumbar_joint": SPRING,
+                               "thoracic_spine": SPRING, "neck": SPRING}, _multi_segment),
+    },
+    "cushion": {
+        "linear": Form({"form": "str", "seat_body": "str", "stiffness_npm": "positive",
+                        "damping_nspm": "nonnegative", "gap_m": "nonnegative"}, _linear_cushion,
+                       {"seat_body": "seat_pan", "gap_m": 0.0}),
+        "qlv": Form({"form": "str", "seat_body": "str", "thickness_m": "positive",
+                     "exponential_a_n": "nonnegative", "exponential_b_per_m": "nonnegative",
+                     "polynomial_coefficients": "floats", "densification_n": "nonnegative",
+                     "strain_cap": "fraction", "bottoming_stiffness_npm": "nonnegative",
+                     "g_inf": "nonnegative", "prony_weights": "floats", "prony_tau_s": "floats",
+                     "gap_m": "nonnegative"}, _qlv_cushion,
+                    {"seat_body": "seat_pan", "gap_m": 0.0,
+                     "polynomial_coefficients": (0.0, 0.0, 0.0), "bottoming_stiffness_npm": 0.0}),
+        "foam": Form({"form": "str", "seat_body": "str", "material": "choice:" + "|".join(FOAMS),
+                      "thickness_m": "positive", "gap_m": "nonnegative"}, _foam_cushion,
+                     {"seat_body": "seat_pan", "gap_m": 0.0}),
+    },
+}
+
+
+@dataclass(frozen=True)
+class Component:
+    name: str
+
+    def check(self, node: Any) -> dict:
+        forms = FORMS[self.name]
+        if not isinstance(node, Mapping):
+            raise ScenarioError(f"{self.name}: expected a mapping, got {node!r}")
+        form = node.get("form")
+        if form not in forms:
+            raise ScenarioError(f"{self.name}.form: unknown form {form!r} "
+                                f"(known: {', '.join(forms)})")
+        f = forms[form]
+        return check_section(node, f.rules, self.name + ".", f.optional or {})
+
+
+COMPONENTS = {name: Component(name) for name in FORMS}
+
+
+def expand(checked: Mapping) -> tuple[dict, dict, dict, dict]:
+    """Bodies, elements, sensors and aliases that the components of a scenario add."""
+    bodies: dict = {}
+    elements: dict = {}
+    sensors: dict = {}
+    aliases: dict = {}
+    for name in COMPONENTS:  # occupant before cushion: the cushion attaches to its aliases
+        if name not in checked:
+            continue
+        section = checked[name]
+        b, e, s, a = FORMS[name][section["form"]].build(section)
+        for kind, new, into in (("body", b, bodies), ("element", e, elements)):
+            clash = set(new) & (set(into) | set(checked["bodies"] if kind == "body" else ()))
+            if clash:
+                raise ScenarioError(f"{name}: {kind} {sorted(clash)[0]!r} defined twice")
+            into.update(new)
+        sensors.update(s)
+        aliases.update(a)
+    return bodies, elements, sensors, aliases

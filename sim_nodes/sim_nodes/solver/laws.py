@@ -1,0 +1,302 @@
+"""Element laws of the rig kernel: one registry, one compiled dispatcher.
+
+An element joins two points (body ``from`` below, body ``to`` above, or the base) and carries
+one axial force ``f`` (compression +).  Its shortening is ``δ = u_from − u_to`` and its rate
+``δ̇ = v_from − v_to``; ``f`` pushes ``from`` down and ``to`` up.  Every law is a compiled
+function of the same shape ``(p, δ, δ̇, state, aux) -> f`` with ``p`` its parameter vector (a row
+of ``N_PARAM`` floats), ``state`` its history (a row of ``N_STATE`` floats, changed in place) and
+``aux`` step-size dependent coefficients; its recoverable energy is ``stored(p, δ, f, state)``.
+
+Adding a law: write its force and stored-energy functions, give it the next id with its YAML
+parameters (:class:`Law` in :data:`LAWS`), and add one branch to :func:`law_force` and
+:func:`law_stored` (a test checks every registered law is dispatched).
+"""
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from sim_nodes.solver import elements as el
+
+N_PARAM = 20
+N_STATE = 5  # [0] plastic set / previous Fe, [1..3] QLV histories
+N_AUX = 6  # QLV decay[3], ramp[3]
+MAX_PRONY = 3
+
+SPRING_DAMPER, CONTACT, HUNT_CROSSLEY, CRUSH, QLV, BELT, NONLINEAR_SPRING = range(7)
+
+# QLV parameter rows: the elastic law of elements.qlv_params in 0..QLV_NPARAM-1, then these
+QLV_GAP = el.QLV_NPARAM  # free gap before the foam is touched, m
+QLV_N_TERMS = QLV_GAP + 1
+QLV_WEIGHTS = QLV_N_TERMS + 1  # 3 Prony weights Gi
+QLV_TAUS = QLV_WEIGHTS + MAX_PRONY  # 3 time constants τi, s
+assert QLV_TAUS + MAX_PRONY <= N_PARAM
+
+
+# --- the laws -----------------------------------------------------------------------------------
+@njit(cache=True)
+def spring_damper(p, d, rate):
+    return p[0] * d + p[1] * rate
+
+
+@njit(cache=True)
+def contact(p, d, rate):
+    """Compression-only spring-damper past a gap ``p[2]`` (damping acts from first touch)."""
+    return el.contact_force(d - p[2], rate, p[0], p[1])
+
+
+@njit(cache=True)
+def hunt_crossley(p, d, rate):
+    """Hunt–Crossley contact ``k x^n (1 + α ẋ)``, x = δ − gap: zero force at first touch."""
+    x = d - p[3]
+    if x <= 0.0:
+        return 0.0
+    force = p[0] * x ** p[1] * (1.0 + p[2] * rate)
+    return force if force > 0.0 else 0.0
+
+
+@njit(cache=True)
+def hunt_crossley_stored(p, d):
+    x = d - p[3]
+    return p[0] * x ** (p[1] + 1.0) / (p[1] + 1.0) if x > 0.0 else 0.0
+
+
+@njit(cache=True)
+def belt(p, d, rate):
+    """Belt (webbing) seen along the rig's z axis, pulling only.
+
+    ``p``: strap stiffness k (N/m along the strap, both straps together), damping c, slack s0
+    (along the strap), pretension T0, sin of the strap's angle to the horizontal.  A vertical
+    shortening δ of the element stretches the strap by δ·sinθ; the strap tension is
+    T = T0 + k (δ sinθ − s0) + c δ̇ sinθ while positive, and the element force (the vertical
+    component on the bodies) is T·sinθ.
+    """
+    s = p[4]
+    stretch = d * s - p[2]
+    if p[3] + p[0] * stretch <= 0.0:
+        return 0.0
+    tension = p[3] + p[0] * stretch + p[1] * rate * s
+    return tension * s if tension > 0.0 else 0.0
+
+
+@njit(cache=True)
+def belt_stored(p, d):
+    stretch = d * p[4] - p[2]
+    k, t0 = p[0], p[3]
+    if t0 + k * stretch <= 0.0:
+        return 0.0
+    return t0 * stretch + 0.5 * k * stretch * stretch + 0.5 * t0 * t0 / k
+
+
+@njit(cache=True)
+def nonlinear_spring(p, d, rate):
+    """Two-sided spring-damper ``k1 δ + k3 δ³ + c δ̇``."""
+    return p[0] * d + p[1] * d * d * d + p[2] * rate
+
+
+@njit(cache=True)
+def qlv(p, d, state, aux):
+    """QLV foam cushion (REFERENCE §5) past a gap; ``state[0]`` is the previous Fe."""
+    x = d - p[QLV_GAP]
+    fe = el.qlv_elastic_force(x, p)
+    d_fe = fe - state[0]
+    state[0] = fe
+    force = p[el.QLV_G_INF] * fe
+    for i in range(int(p[QLV_N_TERMS])):
+        state[1 + i] = aux[i] * state[1 + i] + aux[MAX_PRONY + i] * d_fe
+        force += p[QLV_WEIGHTS + i] * state[1 + i]
+    return force if force > 0.0 else 0.0
+
+
+# --- dispatch -----------------------------------------------------------------------------------
+@njit(cache=True)
+def law_force(law, p, d, rate, state, aux):
+    """Force of an element of law ``law`` (one branch per registered law)."""
+    if law == SPRING_DAMPER:
+        return spring_damper(p, d, rate)
+    if law == CONTACT:
+        return contact(p, d, rate)
+    if law == HUNT_CROSSLEY:
+        return hunt_crossley(p, d, rate)
+    if law == CRUSH:
+        force, state[0] = el.crush_force(d, rate, state[0], p)
+        return force
+    if law == QLV:
+        return qlv(p, d, state, aux)
+    if law == BELT:
+        return belt(p, d, rate)
+    if law == NONLINEAR_SPRING:
+        return nonlinear_spring(p, d, rate)
+    return math.nan
+
+
+@njit(cache=True)
+def law_stored(law, p, d, f, state):
+    """Recoverable elastic energy of an element, J."""
+    if law == SPRING_DAMPER:
+        return 0.5 * p[0] * d * d
+    if law == CONTACT:
+        x = d - p[2]
+        return 0.5 * p[0] * x * x if x > 0.0 else 0.0
+    if law == HUNT_CROSSLEY:
+        return hunt_crossley_stored(p, d)
+    if law == CRUSH:
+        return el.crush_stored_energy(f, p)
+    if law == QLV:
+        # the foam's recoverable energy: its long-time elastic law G∞·Fe
+        return p[el.QLV_G_INF] * el.qlv_elastic_energy(d - p[QLV_GAP], p)
+    if law == BELT:
+        return belt_stored(p, d)
+    if law == NONLINEAR_SPRING:
+        return 0.5 * p[0] * d * d + 0.25 * p[1] * d * d * d * d
+    return math.nan
+
+
+@njit(cache=True)
+def law_aux(law, p, h, aux):
+    """Step-size dependent coefficients of an element (QLV: Prony decay and ramp factors)."""
+    for i in range(N_AUX):
+        aux[i] = 0.0
+    if law == QLV:
+        for i in range(int(p[QLV_N_TERMS])):
+            x = h / p[QLV_TAUS + i]
+            aux[i] = math.exp(-x)
+            aux[MAX_PRONY + i] = -math.expm1(-x) / x
+
+
+# --- the registry: YAML parameters of each law and their packing into a parameter row ---------
+@dataclass(frozen=True)
+class Law:
+    """A registered element law: its id, the YAML keys it takes, how they pack into ``p``, a
+    consistency check (returns an error text naming the key, or None) and whether it stores
+    history (needs the QLV recursion)."""
+
+    id: int
+    keys: Mapping[str, str]  # key -> rule name of scenario.RULES
+    pack: Callable[[Mapping], np.ndarray]
+    check: Callable[[Mapping], str | None] = lambda s: None
+    optional: Mapping[str, float] = None  # keys with defaults
+
+    def row(self, section: Mapping) -> np.ndarray:
+        full = dict(self.optional or {})
+        full.update(section)
+        p = np.zeros(N_PARAM)
+        packed = self.pack(full)
+        p[:packed.size] = packed
+        return p
+
+
+def _pack_crush(s: Mapping) -> np.ndarray:
+    onset = s["densification_onset_m"]
+    return el.crush_params(s["stiffness_npm"], s["peak_n"], s["plateau_n"], s["peak_decay_m"],
+                           s["rate_factor"], s["rate_speed_mps"], onset,
+                           s["densification_stiffness_npm"],
+                           s["force_scale"] * s["installation_factor"],
+                           s["plateau_rise_n"] / onset)
+
+
+def _check_crush(s: Mapping) -> str | None:
+    if s["peak_n"] < s["plateau_n"]:
+        return "peak_n: initiation peak below the plateau"
+    if s["peak_n"] - s["plateau_n"] >= s["stiffness_npm"] * s["peak_decay_m"]:
+        return "peak_decay_m: the drop from peak to plateau is steeper than the elastic " \
+               "stiffness (unstable softening)"
+    if s["rate_factor"] < 1.0:
+        return "rate_factor: must be >= 1 (dynamic over static)"
+    return None
+
+
+def _pack_qlv(s: Mapping) -> np.ndarray:
+    p = np.zeros(QLV_TAUS + MAX_PRONY)
+    p[:el.QLV_NPARAM] = el.qlv_params(s["exponential_a_n"], s["exponential_b_per_m"],
+                                      s["thickness_m"], s["densification_n"], s["strain_cap"],
+                                      s["g_inf"], tuple(s["polynomial_coefficients"]),
+                                      s["bottoming_stiffness_npm"])
+    weights, taus = s["prony_weights"], s["prony_tau_s"]
+    p[QLV_GAP] = s["gap_m"]
+    p[QLV_N_TERMS] = len(weights)
+    p[QLV_WEIGHTS:QLV_WEIGHTS + len(weights)] = weights
+    p[QLV_TAUS:QLV_TAUS + len(taus)] = taus
+    return p
+
+
+def _check_qlv(s: Mapping) -> str | None:
+    w, t = s["prony_weights"], s["prony_tau_s"]
+    if len(w) != len(t):
+        return "prony_weights: prony_weights and prony_tau_s differ in length"
+    if len(w) > MAX_PRONY:
+        return f"prony_weights: at most {MAX_PRONY} Prony terms"
+    if any(x < 0 for x in w):
+        return "prony_weights: must be >= 0"
+    if any(x <= 0 for x in t):
+        return "prony_tau_s: every time constant must be > 0"
+    total = s["g_inf"] + sum(w)
+    if abs(total - 1.0) > 1e-6:
+        return f"g_inf: g_inf + sum(prony_weights) must be 1, got {total:.6g}"
+    c = s["polynomial_coefficients"]
+    if len(c) != 3:
+        return "polynomial_coefficients: expected 3 values (c1, c2, c3)"
+    if any(x < 0 for x in c):
+        return "polynomial_coefficients: must be >= 0"
+    if s["exponential_a_n"] * s["exponential_b_per_m"] == 0 and c[0] == 0:
+        return "exponential_a_n: the law has no initial stiffness (set exponential_a_n and " \
+               "_b_per_m, or polynomial c1)"
+    return None
+
+
+def _check_belt(s: Mapping) -> str | None:
+    if s["slack_m"] > 0 and s["pretension_n"] > 0:
+        return "pretension_n: a slack belt cannot be pretensioned (set slack_m or pretension_n)"
+    if not 0 < s["angle_deg"] <= 90:
+        return f"angle_deg: must lie in (0, 90], got {s['angle_deg']:g}"
+    return None
+
+
+_CRUSH_KEYS = {"stiffness_npm": "positive", "peak_n": "positive", "plateau_n": "positive",
+               "plateau_rise_n": "nonnegative", "peak_decay_m": "positive",
+               "rate_factor": "positive", "rate_speed_mps": "positive",
+               "densification_onset_m": "positive", "densification_stiffness_npm": "positive",
+               "force_scale": "positive", "installation_factor": "positive"}
+
+LAWS: dict[str, Law] = {
+    "spring_damper": Law(SPRING_DAMPER, {"stiffness_npm": "nonnegative",
+                                         "damping_nspm": "nonnegative"},
+                         lambda s: np.array([s["stiffness_npm"], s["damping_nspm"]])),
+    "contact": Law(CONTACT, {"stiffness_npm": "positive", "damping_nspm": "nonnegative",
+                             "gap_m": "nonnegative"},
+                   lambda s: np.array([s["stiffness_npm"], s["damping_nspm"], s["gap_m"]]),
+                   optional={"gap_m": 0.0}),
+    "hunt_crossley": Law(HUNT_CROSSLEY, {"stiffness_npm": "positive", "exponent": "positive",
+                                         "damping_spm": "nonnegative", "gap_m": "nonnegative"},
+                         lambda s: np.array([s["stiffness_npm"], s["exponent"],
+                                             s["damping_spm"], s["gap_m"]]),
+                         optional={"gap_m": 0.0, "exponent": 1.0}),
+    "crush": Law(CRUSH, _CRUSH_KEYS, _pack_crush, _check_crush,
+                 optional={"force_scale": 1.0, "installation_factor": 1.0,
+                           "plateau_rise_n": 0.0}),
+    "qlv": Law(QLV, {"thickness_m": "positive", "exponential_a_n": "nonnegative",
+                     "exponential_b_per_m": "nonnegative", "polynomial_coefficients": "floats",
+                     "densification_n": "nonnegative", "strain_cap": "fraction",
+                     "bottoming_stiffness_npm": "nonnegative", "g_inf": "nonnegative",
+                     "prony_weights": "floats", "prony_tau_s": "floats", "gap_m": "nonnegative"},
+               _pack_qlv, _check_qlv,
+               optional={"gap_m": 0.0, "bottoming_stiffness_npm": 0.0,
+                         "polynomial_coefficients": [0.0, 0.0, 0.0]}),
+    "belt": Law(BELT, {"stiffness_npm": "positive", "damping_nspm": "nonnegative",
+                       "slack_m": "nonnegative", "pretension_n": "nonnegative",
+                       "angle_deg": "positive"},
+                lambda s: np.array([s["stiffness_npm"], s["damping_nspm"], s["slack_m"],
+                                    s["pretension_n"], math.sin(math.radians(s["angle_deg"]))]),
+                _check_belt, optional={"slack_m": 0.0, "pretension_n": 0.0, "damping_nspm": 0.0,
+                                       "angle_deg": 90.0}),
+    "nonlinear_spring": Law(NONLINEAR_SPRING, {"stiffness_npm": "nonnegative",
+                                               "cubic_npm3": "nonnegative",
+                                               "damping_nspm": "nonnegative"},
+                            lambda s: np.array([s["stiffness_npm"], s["cubic_npm3"],
+                                                s["damping_nspm"]]),
+                            optional={"cubic_npm3": 0.0, "damping_nspm": 0.0}),
+}
