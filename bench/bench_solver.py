@@ -5,14 +5,31 @@ import json
 import statistics
 import time
 
-from sim_nodes.solver import load_scenario, simulate
+import numpy as np
+
+from sim_nodes.solver import load_scenario, simulate, simulate_batch
 from sim_nodes.solver.model import integrate
+
+BATCH_VARIANTS = 1000
+
+
+def variants(n: int) -> list:
+    """``n`` drop-3m05 variants: seat EA plateau and lumbar stiffness spread by ±5 %."""
+    base = load_scenario("drop-3m05")
+    rng = np.random.default_rng(0)
+    out = []
+    for a, b in rng.uniform(0.95, 1.05, size=(n, 2)).tolist():
+        out.append(base.with_overrides([f"elements.seat_ea.plateau_n={11000.0 * a!r}",
+                                        f"elements.lumbar.stiffness_npm={2.1693e6 * b!r}"]))
+    return out
 
 
 def run(repeats: int = 5) -> dict[str, float]:
     """``solver_rtf``: simulated s / wall s of a full :func:`simulate` (median of ``repeats``);
     ``kernel_rtf`` the same for the integration alone; ``solver_steps_per_s`` integrator steps
-    per wall second of the full run."""
+    per wall second of the full run; ``solver_batch_runs_per_s``: complete drop-3m05 runs
+    (every channel, energy history) per wall second with 1000 variants in one batch, scenarios
+    already built."""
     scenario = load_scenario("drop-3m05")
     result = simulate(scenario)  # JIT compile (or load the cache)
     simulated = (result.channels.n_samples - 1) / result.channels.fs
@@ -28,8 +45,14 @@ def run(repeats: int = 5) -> dict[str, float]:
 
     full = median_wall(simulate)
     kernel = median_wall(integrate)
+    batch = variants(BATCH_VARIANTS)
+    simulate_batch(batch[:2])
+    start = time.perf_counter()
+    simulate_batch(batch)
+    batch_wall = time.perf_counter() - start
     return {"solver_rtf": simulated / full, "kernel_rtf": simulated / kernel,
-            "solver_steps_per_s": steps / full, "simulated_s": simulated}
+            "solver_steps_per_s": steps / full, "simulated_s": simulated,
+            "solver_batch_runs_per_s": BATCH_VARIANTS / batch_wall}
 
 
 if __name__ == "__main__":

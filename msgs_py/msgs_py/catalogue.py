@@ -65,6 +65,33 @@ _ENTRIES = [
             "crush of the rear subfloor column pair (floor to carriage)"),
 ]
 
+# Channels of the vertical deceleration tower (VDT) and of the belts (both rigs), and of the
+# virtual component tests (a mass dropped on a specimen).
+_RIG_ENTRIES = [
+    Channel("cushion_az", "acceleration", "m/s^2", ACCEL_SIGN, 180, "11SEAT00CU00ACZP",
+            "seat-pad accelerometer between cushion and occupant, vertical"),
+    Channel("seat_pan_fz", "force", "N", FORCE_SIGN, 180, "10SEAT000000FOZP",
+            "seat-pan load cells (pan on the seat structure), vertical sum"),
+    Channel("lumbar_az", "acceleration", "m/s^2", ACCEL_SIGN, 180, "11LUSP0000H3ACZP",
+            "ATD lumbar spine, vertical"),
+    Channel("shoulder_belt_fz", "force", "N", FORCE_SIGN + " = belt pulls the occupant up", 180,
+            "11SEBE0000B3FOZP", "shoulder straps, both: vertical component of their pull on "
+            "the upper torso (+ upward on the occupant)"),
+    Channel("lap_belt_fz", "force", "N", FORCE_SIGN + " = belt pulls the occupant down", 180,
+            "11SEBE0000B6FOZP", "lap belt, both halves: vertical component of its pull on the "
+            "pelvis (+ downward on the occupant)"),
+    Channel("cushion_stroke", "displacement", "m", "+ as the cushion compresses", 180,
+            "11SEAT00CU00DSZP", "cushion deflection (pan to occupant)"),
+    Channel("seat_pan_stroke", "displacement", "m", "+ as the pan deflects down", 180,
+            "10SEAT000000DSZP", "seat-pan deflection relative to the seat structure"),
+    Channel("impactor_az", "acceleration", "m/s^2", ACCEL_SIGN, 180, "10IMPA000000ACZP",
+            "drop mass of a component test, vertical"),
+    Channel("specimen_fz", "force", "N", FORCE_SIGN, 180, "10SPEC000000FOZP",
+            "load cell under the specimen of a component test"),
+    Channel("specimen_stroke", "displacement", "m", STROKE_SIGN, 180, "10SPEC000000DSZP",
+            "crush of the specimen of a component test"),
+]
+
 # Channels a lab may bring in files (head triaxial pack); the drop rig publishes head_az only.
 _OPTIONAL = [
     Channel("head_ax", "acceleration", "m/s^2", "+x forward; specific force", 1000,
@@ -74,7 +101,11 @@ _OPTIONAL = [
 ]
 
 DROP_RIG_CHANNELS: tuple[str, ...] = tuple(c.id for c in _ENTRIES)
-CATALOGUE: dict[str, Channel] = {c.id: c for c in _ENTRIES + _OPTIONAL}
+# what the vdt-* scenarios record (the study's VDT channel list, z only)
+VDT_CHANNELS: tuple[str, ...] = ("carriage_az", "seat_pan_az", "cushion_az", "seat_pan_fz",
+                                 "lumbar_fz", "lumbar_az", "chest_az", "head_az", "pelvis_az",
+                                 "shoulder_belt_fz", "lap_belt_fz", "cushion_stroke")
+CATALOGUE: dict[str, Channel] = {c.id: c for c in _ENTRIES + _RIG_ENTRIES + _OPTIONAL}
 CFC_CLASSES: tuple[int, ...] = (60, 180, 600, 1000)
 
 

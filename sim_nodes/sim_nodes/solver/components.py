@@ -1,10 +1,11 @@
 """Components: scenario sections with a ``form`` that expand into bodies, elements and sensors.
 
 ``occupant`` (forms ``two-mass``, ``multi-segment``) and ``cushion`` (forms ``linear``, ``qlv``,
-``foam``).  An occupant names the bodies other elements attach to through aliases:
-``occupant.seat`` (what sits on the cushion), ``occupant.pelvis`` (lap belt) and
-``occupant.shoulder`` (shoulder straps).  A cushion joins ``seat_body`` (default ``seat_pan``)
-to ``occupant.seat``.  Adding a form: a rules mapping and a build function in :data:`FORMS`.
+``foam``); a section holds the keys of all its forms, so one override switches form.  An
+occupant names the bodies other elements attach to through aliases: ``occupant.seat`` (what
+sits on the cushion), ``occupant.pelvis`` (lap belt) and ``occupant.shoulder`` (shoulder
+straps).  A cushion joins ``seat_body`` (default ``seat_pan``) to ``occupant.seat``.  Adding a
+form: its keys and a build function in :data:`COMPONENTS`.
 """
 from __future__ import annotations
 
@@ -15,13 +16,6 @@ from typing import Any
 from sim_nodes.solver.schema import ScenarioError, check_section
 
 SPRING = {"stiffness_npm": "nonnegative", "damping_nspm": "nonnegative"}
-
-
-@dataclass(frozen=True)
-class Form:
-    rules: Mapping[str, Any]
-    build: Callable[[Mapping], tuple[dict, dict, dict, dict]]  # bodies, elements, sensors, aliases
-    optional: Mapping[str, Any] | None = None
 
 
 def _spring(lower: str, upper: str, section: Mapping, family: str) -> dict:
@@ -41,9 +35,10 @@ def _two_mass(s: Mapping) -> tuple[dict, dict, dict, dict]:
     return bodies, elements, sensors, aliases
 
 
-def _multi_segment(s: Mapping) -> tuple[dict, dict, dict, dict]:
+def _multi_segment(section: Mapping) -> tuple[dict, dict, dict, dict]:
     """Buttock flesh, pelvis, lumbar spine, thorax and head in a vertical chain; the lumbar load
     cell is the element between pelvis and lumbar spine."""
+    s = section["multi_segment"]
     bodies = {"buttock": {"mass_kg": s["buttock_kg"]}, "pelvis": {"mass_kg": s["pelvis_kg"]},
               "lumbar": {"mass_kg": s["lumbar_kg"]}, "thorax": {"mass_kg": s["thorax_kg"]},
               "head": {"mass_kg": s["head_kg"]}}
@@ -76,7 +71,8 @@ FOAM_REFERENCE_THICKNESS_M = 0.0508
 
 def _cushion_element(s: Mapping, law: dict) -> tuple[dict, dict, dict, dict]:
     element = {"from": s["seat_body"], "to": "occupant.seat", "family": "cushion", **law}
-    return {}, {"cushion": element}, {}, {}
+    sensors = {"cushion_stroke": {"element": "cushion", "quantity": "stroke"}}
+    return {}, {"cushion": element}, sensors, {}
 
 
 def _linear_cushion(s: Mapping) -> tuple[dict, dict, dict, dict]:
@@ -86,68 +82,69 @@ def _linear_cushion(s: Mapping) -> tuple[dict, dict, dict, dict]:
 
 QLV_KEYS = ("thickness_m", "exponential_a_n", "exponential_b_per_m", "polynomial_coefficients",
             "densification_n", "strain_cap", "bottoming_stiffness_npm", "g_inf", "prony_weights",
-            "prony_tau_s", "gap_m")
+            "prony_tau_s")
 
 
 def _qlv_cushion(s: Mapping) -> tuple[dict, dict, dict, dict]:
-    return _cushion_element(s, {"law": "qlv", **{k: s[k] for k in QLV_KEYS}})
+    return _cushion_element(s, {"law": "qlv", "gap_m": s["gap_m"],
+                                **{k: s["qlv"][k] for k in QLV_KEYS}})
 
 
 def _foam_cushion(s: Mapping) -> tuple[dict, dict, dict, dict]:
-    foam = FOAMS[s["material"]]
+    foam = FOAMS[s["foam"]["material"]]
+    thickness = s["foam"]["thickness_m"]
     return _cushion_element(s, {
-        "law": "qlv", "thickness_m": s["thickness_m"], "exponential_a_n": foam["a_n"],
-        "exponential_b_per_m": foam["b"] * FOAM_REFERENCE_THICKNESS_M / s["thickness_m"],
+        "law": "qlv", "thickness_m": thickness, "exponential_a_n": foam["a_n"],
+        "exponential_b_per_m": foam["b"] * FOAM_REFERENCE_THICKNESS_M / thickness,
         "polynomial_coefficients": [0.0, 0.0, 0.0], "densification_n": 2000.0,
         "strain_cap": 0.9, "bottoming_stiffness_npm": 5.0e7, "g_inf": foam["g_inf"],
         "prony_weights": list(foam["w"]), "prony_tau_s": list(foam["tau"]), "gap_m": s["gap_m"]})
 
 
-FORMS: dict[str, dict[str, Form]] = {
-    "occupant": {
-        "two-mass": Form({"form": "str", "pelvis_kg": "positive", "upper_kg": "positive",
-                          "spine": SPRING}, _two_mass),
-        "multi-segment": Form({"form": "str", "buttock_kg": "positive", "pelvis_kg": "positive",
-                               "lumbar_kg": "positive", "thorax_kg": "positive",
-                               "head_kg": "positive", "buttock": SPRING, "lumbar_joint": SPRING,
-                               "thoracic_spine": SPRING, "neck": SPRING}, _multi_segment),
-    },
-    "cushion": {
-        "linear": Form({"form": "str", "seat_body": "str", "stiffness_npm": "positive",
-                        "damping_nspm": "nonnegative", "gap_m": "nonnegative"}, _linear_cushion,
-                       {"seat_body": "seat_pan", "gap_m": 0.0}),
-        "qlv": Form({"form": "str", "seat_body": "str", "thickness_m": "positive",
-                     "exponential_a_n": "nonnegative", "exponential_b_per_m": "nonnegative",
-                     "polynomial_coefficients": "floats", "densification_n": "nonnegative",
-                     "strain_cap": "fraction", "bottoming_stiffness_npm": "nonnegative",
-                     "g_inf": "nonnegative", "prony_weights": "floats", "prony_tau_s": "floats",
-                     "gap_m": "nonnegative"}, _qlv_cushion,
-                    {"seat_body": "seat_pan", "gap_m": 0.0,
-                     "polynomial_coefficients": (0.0, 0.0, 0.0), "bottoming_stiffness_npm": 0.0}),
-        "foam": Form({"form": "str", "seat_body": "str", "material": "choice:" + "|".join(FOAMS),
-                      "thickness_m": "positive", "gap_m": "nonnegative"}, _foam_cushion,
-                     {"seat_body": "seat_pan", "gap_m": 0.0}),
-    },
-}
+QLV_RULES = {"thickness_m": "positive", "exponential_a_n": "nonnegative",
+             "exponential_b_per_m": "nonnegative", "polynomial_coefficients": "floats",
+             "densification_n": "nonnegative", "strain_cap": "fraction",
+             "bottoming_stiffness_npm": "nonnegative", "g_inf": "nonnegative",
+             "prony_weights": "floats", "prony_tau_s": "floats"}
 
 
 @dataclass(frozen=True)
 class Component:
+    """A scenario section with a ``form``: ``rules`` hold the keys of every form (a scenario can
+    switch form with one override), ``forms`` the build function of each."""
+
     name: str
+    rules: Mapping[str, Any]
+    forms: Mapping[str, Callable[[Mapping], tuple[dict, dict, dict, dict]]]
+    optional: Mapping[str, Any]
 
     def check(self, node: Any) -> dict:
-        forms = FORMS[self.name]
         if not isinstance(node, Mapping):
             raise ScenarioError(f"{self.name}: expected a mapping, got {node!r}")
         form = node.get("form")
-        if form not in forms:
+        if form not in self.forms:
             raise ScenarioError(f"{self.name}.form: unknown form {form!r} "
-                                f"(known: {', '.join(forms)})")
-        f = forms[form]
-        return check_section(node, f.rules, self.name + ".", f.optional or {})
+                                f"(known: {', '.join(self.forms)})")
+        return check_section(node, self.rules, self.name + ".", self.optional)
 
 
-COMPONENTS = {name: Component(name) for name in FORMS}
+COMPONENTS: dict[str, Component] = {
+    "occupant": Component(
+        "occupant",
+        {"form": "str", "pelvis_kg": "positive", "upper_kg": "positive", "spine": SPRING,
+         "multi_segment": {"buttock_kg": "positive", "pelvis_kg": "positive",
+                           "lumbar_kg": "positive", "thorax_kg": "positive",
+                           "head_kg": "positive", "buttock": SPRING, "lumbar_joint": SPRING,
+                           "thoracic_spine": SPRING, "neck": SPRING}},
+        {"two-mass": _two_mass, "multi-segment": _multi_segment}, {}),
+    "cushion": Component(
+        "cushion",
+        {"form": "str", "seat_body": "str", "gap_m": "nonnegative", "stiffness_npm": "positive",
+         "damping_nspm": "nonnegative", "qlv": QLV_RULES,
+         "foam": {"material": "choice:" + "|".join(FOAMS), "thickness_m": "positive"}},
+        {"linear": _linear_cushion, "qlv": _qlv_cushion, "foam": _foam_cushion},
+        {"seat_body": "seat_pan", "gap_m": 0.0}),
+}
 
 
 def expand(checked: Mapping) -> tuple[dict, dict, dict, dict]:
@@ -160,7 +157,7 @@ def expand(checked: Mapping) -> tuple[dict, dict, dict, dict]:
         if name not in checked:
             continue
         section = checked[name]
-        b, e, s, a = FORMS[name][section["form"]].build(section)
+        b, e, s, a = COMPONENTS[name].forms[section["form"]](section)
         for kind, new, into in (("body", b, bodies), ("element", e, elements)):
             clash = set(new) & (set(into) | set(checked["bodies"] if kind == "body" else ()))
             if clash:

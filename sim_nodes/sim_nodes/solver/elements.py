@@ -82,51 +82,51 @@ def qlv_params(a_n: float, b_per_m: float, thickness_m: float, densification_n: 
     return p
 
 
-@njit(cache=True)
-def crush_rate_factor(crush_speed: float, p: np.ndarray) -> float:
+@njit(cache=True, error_model="numpy", inline="always")
+def crush_rate_factor(crush_speed: float, p: np.ndarray, o: int = 0) -> float:
     """Dynamic/static force ratio: 1 at rest, rising to ``rate_factor`` as the speed grows.
 
     1 + (r − 1)·v/(v + v_ref): half of the effect at v_ref, strong from static to low speed
     and weak above, the trend of the component tests.
     """
     speed = crush_speed if crush_speed > 0.0 else 0.0
-    return 1.0 + (p[CRUSH_RATE_FACTOR] - 1.0) * speed / (speed + p[CRUSH_RATE_SPEED])
+    return 1.0 + (p[o + CRUSH_RATE_FACTOR] - 1.0) * speed / (speed + p[o + CRUSH_RATE_SPEED])
 
 
-@njit(cache=True)
-def crush_yield_force(plastic_set: float, crush_speed: float, p: np.ndarray) -> float:
+@njit(cache=True, error_model="numpy", inline="always")
+def crush_yield_force(plastic_set: float, crush_speed: float, p: np.ndarray, o: int = 0) -> float:
     """Force at which the element crushes further, N.
 
     Initiation peak falling linearly to a slightly rising plateau over ``peak_decay`` of plastic
     set, times the rate factor, plus a linear densification/bottoming term once the set passes
     the onset.
     """
-    onset = p[CRUSH_DENSIFICATION_ONSET]
-    static = p[CRUSH_PLATEAU] + p[CRUSH_PLATEAU_SLOPE] * (plastic_set if plastic_set < onset
+    onset = p[o + CRUSH_DENSIFICATION_ONSET]
+    static = p[o + CRUSH_PLATEAU] + p[o + CRUSH_PLATEAU_SLOPE] * (plastic_set if plastic_set < onset
                                                           else onset)
-    if plastic_set < p[CRUSH_PEAK_DECAY]:
-        static += (p[CRUSH_PEAK] - p[CRUSH_PLATEAU]) * (1.0 - plastic_set / p[CRUSH_PEAK_DECAY])
-    force = p[CRUSH_FORCE_SCALE] * static * crush_rate_factor(crush_speed, p)
+    if plastic_set < p[o + CRUSH_PEAK_DECAY]:
+        static += (p[o + CRUSH_PEAK] - p[o + CRUSH_PLATEAU]) * (1.0 - plastic_set / p[o + CRUSH_PEAK_DECAY])
+    force = p[o + CRUSH_FORCE_SCALE] * static * crush_rate_factor(crush_speed, p, o)
     if plastic_set > onset:
-        force += p[CRUSH_DENSIFICATION_STIFFNESS] * (plastic_set - onset)
+        force += p[o + CRUSH_DENSIFICATION_STIFFNESS] * (plastic_set - onset)
     return force
 
 
-@njit(cache=True)
-def crush_yield_slope(plastic_set: float, crush_speed: float, p: np.ndarray) -> float:
+@njit(cache=True, error_model="numpy", inline="always")
+def crush_yield_slope(plastic_set: float, crush_speed: float, p: np.ndarray, o: int = 0) -> float:
     """d(yield force)/d(plastic set) at fixed speed, N/m (used by the return mapping)."""
-    static_slope = p[CRUSH_PLATEAU_SLOPE] if plastic_set < p[CRUSH_DENSIFICATION_ONSET] else 0.0
-    if plastic_set < p[CRUSH_PEAK_DECAY]:
-        static_slope -= (p[CRUSH_PEAK] - p[CRUSH_PLATEAU]) / p[CRUSH_PEAK_DECAY]
-    slope = p[CRUSH_FORCE_SCALE] * crush_rate_factor(crush_speed, p) * static_slope
-    if plastic_set >= p[CRUSH_DENSIFICATION_ONSET]:
-        slope += p[CRUSH_DENSIFICATION_STIFFNESS]
+    static_slope = p[o + CRUSH_PLATEAU_SLOPE] if plastic_set < p[o + CRUSH_DENSIFICATION_ONSET] else 0.0
+    if plastic_set < p[o + CRUSH_PEAK_DECAY]:
+        static_slope -= (p[o + CRUSH_PEAK] - p[o + CRUSH_PLATEAU]) / p[o + CRUSH_PEAK_DECAY]
+    slope = p[o + CRUSH_FORCE_SCALE] * crush_rate_factor(crush_speed, p, o) * static_slope
+    if plastic_set >= p[o + CRUSH_DENSIFICATION_ONSET]:
+        slope += p[o + CRUSH_DENSIFICATION_STIFFNESS]
     return slope
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", inline="always")
 def crush_force(delta: float, delta_dot: float, plastic_set: float,
-                p: np.ndarray) -> tuple[float, float]:
+                p: np.ndarray, o: int = 0) -> tuple[float, float]:
     """Elastic-plastic crush law with a one-sided contact: returns (force, new plastic set).
 
     Elastic with stiffness k on ``delta − plastic_set``; when the elastic trial force exceeds the
@@ -135,22 +135,22 @@ def crush_force(delta: float, delta_dot: float, plastic_set: float,
     Unloading is elastic and keeps the set; a stretched element (delta below its set) carries no
     load, because the columns and the absorber only push.
     """
-    k = p[CRUSH_STIFFNESS]
+    k = p[o + CRUSH_STIFFNESS]
     trial = k * (delta - plastic_set)
     if trial <= 0.0:
         return 0.0, plastic_set
-    if trial <= p[CRUSH_FORCE_SCALE] * p[CRUSH_PLATEAU]:
+    if trial <= p[o + CRUSH_FORCE_SCALE] * p[o + CRUSH_PLATEAU]:
         return trial, plastic_set  # below the lowest possible yield force
     new_set = plastic_set
     for _ in range(3):  # at most one pass per segment of the yield curve
-        excess = k * (delta - new_set) - crush_yield_force(new_set, delta_dot, p)
+        excess = k * (delta - new_set) - crush_yield_force(new_set, delta_dot, p, o)
         if excess <= 0.0:
             break
-        step = excess / (k + crush_yield_slope(new_set, delta_dot, p))
-        if new_set < p[CRUSH_PEAK_DECAY]:
-            segment_end = p[CRUSH_PEAK_DECAY]
-        elif new_set < p[CRUSH_DENSIFICATION_ONSET]:
-            segment_end = p[CRUSH_DENSIFICATION_ONSET]
+        step = excess / (k + crush_yield_slope(new_set, delta_dot, p, o))
+        if new_set < p[o + CRUSH_PEAK_DECAY]:
+            segment_end = p[o + CRUSH_PEAK_DECAY]
+        elif new_set < p[o + CRUSH_DENSIFICATION_ONSET]:
+            segment_end = p[o + CRUSH_DENSIFICATION_ONSET]
         else:
             segment_end = math.inf
         if new_set + step <= segment_end:
@@ -160,13 +160,13 @@ def crush_force(delta: float, delta_dot: float, plastic_set: float,
     return k * (delta - new_set), new_set
 
 
-@njit(cache=True)
-def crush_stored_energy(force: float, p: np.ndarray) -> float:
+@njit(cache=True, error_model="numpy")
+def crush_stored_energy(force: float, p: np.ndarray, o: int = 0) -> float:
     """Recoverable elastic energy of a crush element carrying ``force``, J."""
-    return 0.5 * force * force / p[CRUSH_STIFFNESS]
+    return 0.5 * force * force / p[o + CRUSH_STIFFNESS]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", inline="always")
 def contact_force(delta: float, delta_dot: float, stiffness: float, damping: float) -> float:
     """Compression-only spring-damper (ground, feet): never pulls, N."""
     if delta <= 0.0:
@@ -175,14 +175,14 @@ def contact_force(delta: float, delta_dot: float, stiffness: float, damping: flo
     return force if force > 0.0 else 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def spring_damper_force(delta: float, delta_dot: float, stiffness: float, damping: float) -> float:
     """Linear two-sided spring-damper (lumbar, neck, hip, pan, buttock tissue), N."""
     return stiffness * delta + damping * delta_dot
 
 
-@njit(cache=True)
-def qlv_elastic_force(delta: float, p: np.ndarray) -> float:
+@njit(cache=True, error_model="numpy", inline="always")
+def qlv_elastic_force(delta: float, p: np.ndarray, o: int = 0) -> float:
     """Instantaneous elastic response Fe(δ) of the foam, N; Fe(δ ≤ 0) = 0.
 
     A (e^(Bδ) − 1) + c1 δ + c2 δ² + c3 δ³, plus D ε³/(1 − ε) with ε = δ/thickness for
@@ -192,49 +192,49 @@ def qlv_elastic_force(delta: float, p: np.ndarray) -> float:
     """
     if delta <= 0.0:
         return 0.0
-    thickness = p[QLV_THICKNESS]
-    cap = p[QLV_STRAIN_CAP] * thickness
+    thickness = p[o + QLV_THICKNESS]
+    cap = p[o + QLV_STRAIN_CAP] * thickness
     d = delta if delta < cap else cap
     eps = d / thickness
-    force = p[QLV_EXP_A] * (math.exp(p[QLV_EXP_B] * d) - 1.0) \
-        + d * (p[QLV_POLY_1] + d * (p[QLV_POLY_2] + d * p[QLV_POLY_3])) \
-        + p[QLV_DENSIFICATION] * eps * eps * eps / (1.0 - eps)
+    force = p[o + QLV_EXP_A] * (math.exp(p[o + QLV_EXP_B] * d) - 1.0) \
+        + d * (p[o + QLV_POLY_1] + d * (p[o + QLV_POLY_2] + d * p[o + QLV_POLY_3])) \
+        + p[o + QLV_DENSIFICATION] * eps * eps * eps / (1.0 - eps)
     if delta > cap:
-        slope = p[QLV_EXP_A] * p[QLV_EXP_B] * math.exp(p[QLV_EXP_B] * d) \
-            + p[QLV_POLY_1] + d * (2.0 * p[QLV_POLY_2] + 3.0 * d * p[QLV_POLY_3]) \
-            + p[QLV_DENSIFICATION] / thickness * eps * eps * (3.0 - 2.0 * eps) \
+        slope = p[o + QLV_EXP_A] * p[o + QLV_EXP_B] * math.exp(p[o + QLV_EXP_B] * d) \
+            + p[o + QLV_POLY_1] + d * (2.0 * p[o + QLV_POLY_2] + 3.0 * d * p[o + QLV_POLY_3]) \
+            + p[o + QLV_DENSIFICATION] / thickness * eps * eps * (3.0 - 2.0 * eps) \
             / ((1.0 - eps) * (1.0 - eps))
-        force += (slope + p[QLV_BOTTOMING]) * (delta - cap)
+        force += (slope + p[o + QLV_BOTTOMING]) * (delta - cap)
     return force
 
 
-@njit(cache=True)
-def _qlv_energy_below_cap(d: float, p: np.ndarray) -> float:
-    a = p[QLV_EXP_A]
-    b = p[QLV_EXP_B]
-    thickness = p[QLV_THICKNESS]
+@njit(cache=True, error_model="numpy")
+def _qlv_energy_below_cap(d: float, p: np.ndarray, o: int = 0) -> float:
+    a = p[o + QLV_EXP_A]
+    b = p[o + QLV_EXP_B]
+    thickness = p[o + QLV_THICKNESS]
     exponential = a * (math.expm1(b * d) / b - d) if b > 0.0 else 0.0
-    polynomial = d * d * (p[QLV_POLY_1] / 2.0 + d * (p[QLV_POLY_2] / 3.0 + d * p[QLV_POLY_3] / 4.0))
+    polynomial = d * d * (p[o + QLV_POLY_1] / 2.0 + d * (p[o + QLV_POLY_2] / 3.0 + d * p[o + QLV_POLY_3] / 4.0))
     eps = d / thickness
-    densification = p[QLV_DENSIFICATION] * thickness \
+    densification = p[o + QLV_DENSIFICATION] * thickness \
         * (-math.log1p(-eps) - eps - eps * eps / 2.0 - eps * eps * eps / 3.0)
     return exponential + polynomial + densification
 
 
-@njit(cache=True)
-def qlv_elastic_energy(delta: float, p: np.ndarray) -> float:
+@njit(cache=True, error_model="numpy")
+def qlv_elastic_energy(delta: float, p: np.ndarray, o: int = 0) -> float:
     """Ψ(δ) = ∫0^δ Fe ds in closed form, J (energy bookkeeping)."""
     if delta <= 0.0:
         return 0.0
-    cap = p[QLV_STRAIN_CAP] * p[QLV_THICKNESS]
+    cap = p[o + QLV_STRAIN_CAP] * p[o + QLV_THICKNESS]
     if delta <= cap:
-        return _qlv_energy_below_cap(delta, p)
-    f_cap = qlv_elastic_force(cap, p)
-    f_delta = qlv_elastic_force(delta, p)  # linear past the cap: the trapezoid is exact
-    return _qlv_energy_below_cap(cap, p) + 0.5 * (f_cap + f_delta) * (delta - cap)
+        return _qlv_energy_below_cap(delta, p, o)
+    f_cap = qlv_elastic_force(cap, p, o)
+    f_delta = qlv_elastic_force(delta, p, o)  # linear past the cap: the trapezoid is exact
+    return _qlv_energy_below_cap(cap, p, o) + 0.5 * (f_cap + f_delta) * (delta - cap)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def prony_coefficients(weights: np.ndarray, taus: np.ndarray,
                        h: float) -> tuple[np.ndarray, np.ndarray]:
     """Per-step decay gi = e^(−h/τi) and ramp factor Si = (1 − gi)/(h/τi) of the recursion."""
@@ -247,7 +247,7 @@ def prony_coefficients(weights: np.ndarray, taus: np.ndarray,
     return decay, ramp
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def qlv_step(delta: float, fe_previous: float, history: np.ndarray, p: np.ndarray,
              weights: np.ndarray, decay: np.ndarray, ramp: np.ndarray) -> tuple[float, float]:
     """One recursive QLV update (REFERENCE §5); updates ``history`` in place.
@@ -265,7 +265,7 @@ def qlv_step(delta: float, fe_previous: float, history: np.ndarray, p: np.ndarra
     return (force if force > 0.0 else 0.0), fe
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _qlv_history_kernel(delta: np.ndarray, h: float, p: np.ndarray, weights: np.ndarray,
                         taus: np.ndarray) -> np.ndarray:
     decay, ramp = prony_coefficients(weights, taus, h)
@@ -296,7 +296,7 @@ LAW_CONTACT = 1
 LAW_QLV = 2
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _single_dof_kernel(law: int, params: np.ndarray, weights: np.ndarray, taus: np.ndarray,
                        mass: float, speed: float, gravity: float, h: float,
                        n_steps: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -38,35 +38,37 @@ assert QLV_TAUS + MAX_PRONY <= N_PARAM
 
 
 # --- the laws -----------------------------------------------------------------------------------
-@njit(cache=True)
-def spring_damper(p, d, rate):
-    return p[0] * d + p[1] * rate
+# Each takes the flat parameter array of all elements ``p`` and its row offset ``o`` (likewise
+# the state ``st``/``so`` and ``aux``/``ao``): no array views in the hot loop.
+@njit(cache=True, error_model="numpy", inline="always")
+def spring_damper(p, o, d, rate):
+    return p[o] * d + p[o + 1] * rate
 
 
-@njit(cache=True)
-def contact(p, d, rate):
+@njit(cache=True, error_model="numpy", inline="always")
+def contact(p, o, d, rate):
     """Compression-only spring-damper past a gap ``p[2]`` (damping acts from first touch)."""
-    return el.contact_force(d - p[2], rate, p[0], p[1])
+    return el.contact_force(d - p[o + 2], rate, p[o], p[o + 1])
 
 
-@njit(cache=True)
-def hunt_crossley(p, d, rate):
+@njit(cache=True, error_model="numpy", inline="always")
+def hunt_crossley(p, o, d, rate):
     """Hunt–Crossley contact ``k x^n (1 + α ẋ)``, x = δ − gap: zero force at first touch."""
-    x = d - p[3]
+    x = d - p[o + 3]
     if x <= 0.0:
         return 0.0
-    force = p[0] * x ** p[1] * (1.0 + p[2] * rate)
+    force = p[o] * x ** p[o + 1] * (1.0 + p[o + 2] * rate)
     return force if force > 0.0 else 0.0
 
 
-@njit(cache=True)
-def hunt_crossley_stored(p, d):
-    x = d - p[3]
-    return p[0] * x ** (p[1] + 1.0) / (p[1] + 1.0) if x > 0.0 else 0.0
+@njit(cache=True, error_model="numpy")
+def hunt_crossley_stored(p, o, d):
+    x = d - p[o + 3]
+    return p[o] * x ** (p[o + 1] + 1.0) / (p[o + 1] + 1.0) if x > 0.0 else 0.0
 
 
-@njit(cache=True)
-def belt(p, d, rate):
+@njit(cache=True, error_model="numpy", inline="always")
+def belt(p, o, d, rate):
     """Belt (webbing) seen along the rig's z axis, pulling only.
 
     ``p``: strap stiffness k (N/m along the strap, both straps together), damping c, slack s0
@@ -75,97 +77,97 @@ def belt(p, d, rate):
     T = T0 + k (δ sinθ − s0) + c δ̇ sinθ while positive, and the element force (the vertical
     component on the bodies) is T·sinθ.
     """
-    s = p[4]
-    stretch = d * s - p[2]
-    if p[3] + p[0] * stretch <= 0.0:
+    s = p[o + 4]
+    stretch = d * s - p[o + 2]
+    if p[o + 3] + p[o] * stretch <= 0.0:
         return 0.0
-    tension = p[3] + p[0] * stretch + p[1] * rate * s
+    tension = p[o + 3] + p[o] * stretch + p[o + 1] * rate * s
     return tension * s if tension > 0.0 else 0.0
 
 
-@njit(cache=True)
-def belt_stored(p, d):
-    stretch = d * p[4] - p[2]
-    k, t0 = p[0], p[3]
+@njit(cache=True, error_model="numpy")
+def belt_stored(p, o, d):
+    stretch = d * p[o + 4] - p[o + 2]
+    k, t0 = p[o], p[o + 3]
     if t0 + k * stretch <= 0.0:
         return 0.0
     return t0 * stretch + 0.5 * k * stretch * stretch + 0.5 * t0 * t0 / k
 
 
-@njit(cache=True)
-def nonlinear_spring(p, d, rate):
+@njit(cache=True, error_model="numpy", inline="always")
+def nonlinear_spring(p, o, d, rate):
     """Two-sided spring-damper ``k1 δ + k3 δ³ + c δ̇``."""
-    return p[0] * d + p[1] * d * d * d + p[2] * rate
+    return p[o] * d + p[o + 1] * d * d * d + p[o + 2] * rate
 
 
-@njit(cache=True)
-def qlv(p, d, state, aux):
-    """QLV foam cushion (REFERENCE §5) past a gap; ``state[0]`` is the previous Fe."""
-    x = d - p[QLV_GAP]
-    fe = el.qlv_elastic_force(x, p)
-    d_fe = fe - state[0]
-    state[0] = fe
-    force = p[el.QLV_G_INF] * fe
-    for i in range(int(p[QLV_N_TERMS])):
-        state[1 + i] = aux[i] * state[1 + i] + aux[MAX_PRONY + i] * d_fe
-        force += p[QLV_WEIGHTS + i] * state[1 + i]
+@njit(cache=True, error_model="numpy", inline="always")
+def qlv(p, o, d, st, so, aux, ao):
+    """QLV foam cushion (REFERENCE §5) past a gap; ``st[so]`` is the previous Fe."""
+    x = d - p[o + QLV_GAP]
+    fe = el.qlv_elastic_force(x, p, o)
+    d_fe = fe - st[so]
+    st[so] = fe
+    force = p[o + el.QLV_G_INF] * fe
+    for i in range(int(p[o + QLV_N_TERMS])):
+        st[so + 1 + i] = aux[ao + i] * st[so + 1 + i] + aux[ao + MAX_PRONY + i] * d_fe
+        force += p[o + QLV_WEIGHTS + i] * st[so + 1 + i]
     return force if force > 0.0 else 0.0
 
 
 # --- dispatch -----------------------------------------------------------------------------------
-@njit(cache=True)
-def law_force(law, p, d, rate, state, aux):
+@njit(cache=True, error_model="numpy", inline="always")
+def law_force(law, p, o, d, rate, st, so, aux, ao):
     """Force of an element of law ``law`` (one branch per registered law)."""
     if law == SPRING_DAMPER:
-        return spring_damper(p, d, rate)
+        return spring_damper(p, o, d, rate)
     if law == CONTACT:
-        return contact(p, d, rate)
+        return contact(p, o, d, rate)
     if law == HUNT_CROSSLEY:
-        return hunt_crossley(p, d, rate)
+        return hunt_crossley(p, o, d, rate)
     if law == CRUSH:
-        force, state[0] = el.crush_force(d, rate, state[0], p)
+        force, st[so] = el.crush_force(d, rate, st[so], p, o)
         return force
     if law == QLV:
-        return qlv(p, d, state, aux)
+        return qlv(p, o, d, st, so, aux, ao)
     if law == BELT:
-        return belt(p, d, rate)
+        return belt(p, o, d, rate)
     if law == NONLINEAR_SPRING:
-        return nonlinear_spring(p, d, rate)
+        return nonlinear_spring(p, o, d, rate)
     return math.nan
 
 
-@njit(cache=True)
-def law_stored(law, p, d, f, state):
+@njit(cache=True, error_model="numpy")
+def law_stored(law, p, o, d, f):
     """Recoverable elastic energy of an element, J."""
     if law == SPRING_DAMPER:
-        return 0.5 * p[0] * d * d
+        return 0.5 * p[o] * d * d
     if law == CONTACT:
-        x = d - p[2]
-        return 0.5 * p[0] * x * x if x > 0.0 else 0.0
+        x = d - p[o + 2]
+        return 0.5 * p[o] * x * x if x > 0.0 else 0.0
     if law == HUNT_CROSSLEY:
-        return hunt_crossley_stored(p, d)
+        return hunt_crossley_stored(p, o, d)
     if law == CRUSH:
-        return el.crush_stored_energy(f, p)
+        return el.crush_stored_energy(f, p, o)
     if law == QLV:
         # the foam's recoverable energy: its long-time elastic law G∞·Fe
-        return p[el.QLV_G_INF] * el.qlv_elastic_energy(d - p[QLV_GAP], p)
+        return p[o + el.QLV_G_INF] * el.qlv_elastic_energy(d - p[o + QLV_GAP], p, o)
     if law == BELT:
-        return belt_stored(p, d)
+        return belt_stored(p, o, d)
     if law == NONLINEAR_SPRING:
-        return 0.5 * p[0] * d * d + 0.25 * p[1] * d * d * d * d
+        return 0.5 * p[o] * d * d + 0.25 * p[o + 1] * d * d * d * d
     return math.nan
 
 
-@njit(cache=True)
-def law_aux(law, p, h, aux):
+@njit(cache=True, error_model="numpy")
+def law_aux(law, p, o, h, aux, ao):
     """Step-size dependent coefficients of an element (QLV: Prony decay and ramp factors)."""
     for i in range(N_AUX):
-        aux[i] = 0.0
+        aux[ao + i] = 0.0
     if law == QLV:
-        for i in range(int(p[QLV_N_TERMS])):
-            x = h / p[QLV_TAUS + i]
-            aux[i] = math.exp(-x)
-            aux[MAX_PRONY + i] = -math.expm1(-x) / x
+        for i in range(int(p[o + QLV_N_TERMS])):
+            x = h / p[o + QLV_TAUS + i]
+            aux[ao + i] = math.exp(-x)
+            aux[ao + MAX_PRONY + i] = -math.expm1(-x) / x
 
 
 # --- the registry: YAML parameters of each law and their packing into a parameter row ---------

@@ -211,7 +211,7 @@ def assemble_variants(scenarios, substeps: int | None = None) -> ModelArrays:
 
 
 # --- the kernel ----------------------------------------------------------------------------------
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def base_motion(kind, bp, t, gravity):
     """(u, v, kinematic a, specific force) of the base at time ``t``."""
     if kind == FIXED:
@@ -244,77 +244,75 @@ def base_motion(kind, bp, t, gravity):
     return u, v, sf - gravity, sf
 
 
-@njit(cache=True)
-def _point(u, z, p, x, base_u):
-    if z < 0:
-        return base_u
-    return u[z] + (x * u[p] if p >= 0 else 0.0)
-
-
-@njit(cache=True)
-def _forces(u, hv, bu, bhv, ends, levers, law, params, state, aux, d, f, acc, inv, trans, g,
-            n_el, n_dof):
-    for i in range(n_dof):
+@njit(cache=True, error_model="numpy", inline="always")
+def _forces(x, hx, ends, levers, law, params, state, aux, d, f, acc, inv, trans, g, n_el, n_dof):
+    """Element forces and body accelerations.  ``x``/``hx``/``acc`` are extended state
+    vectors: slot ``n_dof`` holds the base, slot ``n_dof + 1`` stays 0 (the pitch of a body that
+    does not pitch), so every element end is ``x[z] + lever·x[p]`` without branches."""
+    for i in range(n_dof + 2):
         acc[i] = 0.0
     for e in range(n_el):
         lo_z, lo_p, hi_z, hi_p = ends[e, 0], ends[e, 1], ends[e, 2], ends[e, 3]
         xl, xu = levers[e, 0], levers[e, 1]
-        d[e] = _point(u, lo_z, lo_p, xl, bu) - _point(u, hi_z, hi_p, xu, bu)
-        rate = _point(hv, lo_z, lo_p, xl, bhv) - _point(hv, hi_z, hi_p, xu, bhv)
-        force = laws.law_force(law[e], params[e], d[e], rate, state[e], aux[e])
+        d[e] = x[lo_z] + xl * x[lo_p] - x[hi_z] - xu * x[hi_p]
+        rate = hx[lo_z] + xl * hx[lo_p] - hx[hi_z] - xu * hx[hi_p]
+        force = laws.law_force(law[e], params, e * laws.N_PARAM, d[e], rate, state,
+                               e * laws.N_STATE, aux, e * laws.N_AUX)
         f[e] = force
-        if lo_z >= 0:
-            acc[lo_z] -= force
-            if lo_p >= 0:
-                acc[lo_p] -= xl * force
-        if hi_z >= 0:
-            acc[hi_z] += force
-            if hi_p >= 0:
-                acc[hi_p] += xu * force
+        acc[lo_z] -= force
+        acc[lo_p] -= xl * force
+        acc[hi_z] += force
+        acc[hi_p] += xu * force
     for i in range(n_dof):
         acc[i] = acc[i] * inv[i] - g * trans[i]
 
 
-@njit(cache=True)
-def _run_one(mass, params, bp, start, settle_steps, trans, ends, levers, law, s_kind, s_index,
+@njit(cache=True, error_model="numpy")
+def _run_one(mass, params, bp, start, settle_steps, trans, ends_raw, levers, law, s_kind, s_index,
              s_x, motion, gravity, h, substeps, n_samples, t0, full, out_sense, out_energy,
              out_u, out_v, out_a, out_d, out_f, out_w, out_st, out_state):
     n_dof = mass.size
     n_el = law.size
     inv = 1.0 / mass
-    state = np.zeros((n_el, laws.N_STATE))
-    aux = np.zeros((n_el, laws.N_AUX))
+    state = np.zeros(n_el * laws.N_STATE)
+    aux = np.zeros(n_el * laws.N_AUX)
     d = np.zeros(n_el)
     f = np.zeros(n_el)
     d_old = np.zeros(n_el)
     f_old = np.zeros(n_el)
     work = np.zeros(n_el)
     stored0 = np.zeros(n_el)
-    u = np.zeros(n_dof)
-    v = np.zeros(n_dof)
-    a = np.zeros(n_dof)
-    hv = np.zeros(n_dof)
+    # extended state vectors (see _forces); element ends index them through ``ends``
+    u = np.zeros(n_dof + 2)
+    v = np.zeros(n_dof + 2)
+    a = np.zeros(n_dof + 2)
+    hv = np.zeros(n_dof + 2)
+    ends = ends_raw.copy()
+    for e in range(n_el):
+        for c in range(4):
+            if ends_raw[e, c] < 0:
+                ends[e, c] = n_dof if c % 2 == 0 else n_dof + 1
 
     # settling under belt pretension, in the free-falling frame (no gravity, base at rest)
     if settle_steps > 0:
         hs = h * SETTLE_SUBSTEPS
         for e in range(n_el):
-            laws.law_aux(law[e], params[e], hs, aux[e])
+            laws.law_aux(law[e], params, e * laws.N_PARAM, hs, aux, e * laws.N_AUX)
         keep = 1.0 - SETTLE_DAMPING_PER_S * hs
-        _forces(u, v, 0.0, 0.0, ends, levers, law, params, state, aux, d, f, a, inv, trans, 0.0,
+        _forces(u, v, ends, levers, law, params, state, aux, d, f, a, inv, trans, 0.0,
                 n_el, n_dof)
         for _ in range(settle_steps):
             for i in range(n_dof):
                 hv[i] = (v[i] + 0.5 * hs * a[i]) * keep
                 u[i] += hs * hv[i]
-            _forces(u, hv, 0.0, 0.0, ends, levers, law, params, state, aux, d, f, a, inv, trans,
+            _forces(u, hv, ends, levers, law, params, state, aux, d, f, a, inv, trans,
                     0.0, n_el, n_dof)
             for i in range(n_dof):
                 v[i] = hv[i] + 0.5 * hs * a[i]
         for e in range(n_el):
-            stored0[e] = laws.law_stored(law[e], params[e], d[e], f[e], state[e])
+            stored0[e] = laws.law_stored(law[e], params, e * laws.N_PARAM, d[e], f[e])
     for e in range(n_el):
-        laws.law_aux(law[e], params[e], h, aux[e])
+        laws.law_aux(law[e], params, e * laws.N_PARAM, h, aux, e * laws.N_AUX)
     start_u, start_v, held_u, hold_steps = start[0], start[1], start[2], int(start[3])
     for i in range(n_dof):
         if trans[i] > 0.0:
@@ -325,10 +323,10 @@ def _run_one(mass, params, bp, start, settle_steps, trans, ends, levers, law, s_
             v[i] = 0.0
             a[i] = 0.0
     bu, bv, ba, bsf = base_motion(motion, bp, t0 + hold_steps * h, gravity)
+    u[n_dof] = bu
+    v[n_dof] = bv
     # forces of the start state (non-zero only under pretension)
-    for e in range(n_el):
-        f_old[e] = f[e]
-    _forces(u, v, bu, bv, ends, levers, law, params, state, aux, d, f, a, inv, trans, gravity,
+    _forces(u, v, ends, levers, law, params, state, aux, d, f, a, inv, trans, gravity,
             n_el, n_dof)
     base_work = 0.0
     step = 0
@@ -340,24 +338,26 @@ def _run_one(mass, params, bp, start, settle_steps, trans, ends, levers, law, s_
                     continue
                 t = t0 + step * h
                 bu_old = bu
-                bu, bv, ba, bsf = base_motion(motion, bp, t, gravity)
-                bhv = base_motion(motion, bp, t - 0.5 * h, gravity)[1]
+                if motion != FIXED:
+                    bu, bv, ba, bsf = base_motion(motion, bp, t, gravity)
+                    u[n_dof] = bu
+                    hv[n_dof] = base_motion(motion, bp, t - 0.5 * h, gravity)[1]
                 for i in range(n_dof):
                     hv[i] = v[i] + 0.5 * h * a[i]
                     u[i] += h * hv[i]
                 for e in range(n_el):
                     d_old[e] = d[e]
                     f_old[e] = f[e]
-                _forces(u, hv, bu, bhv, ends, levers, law, params, state, aux, d, f, a, inv,
+                _forces(u, hv, ends, levers, law, params, state, aux, d, f, a, inv,
                         trans, gravity, n_el, n_dof)
                 for i in range(n_dof):
                     v[i] = hv[i] + 0.5 * h * a[i]
                 for e in range(n_el):
                     mean = 0.5 * (f[e] + f_old[e])
                     work[e] += mean * (d[e] - d_old[e])
-                    if ends[e, 0] < 0:
+                    if ends_raw[e, 0] < 0:
                         base_work += mean * (bu - bu_old)
-                    elif ends[e, 2] < 0:
+                    elif ends_raw[e, 2] < 0:
                         base_work -= mean * (bu - bu_old)
         held = step < hold_steps
         if held:
@@ -379,7 +379,7 @@ def _run_one(mass, params, bp, start, settle_steps, trans, ends, levers, law, s_
         stored = 0.0
         total_work = 0.0
         for e in range(n_el):
-            st = laws.law_stored(law[e], params[e], d[e], f[e], state[e])
+            st = laws.law_stored(law[e], params, e * laws.N_PARAM, d[e], f[e])
             stored += st
             total_work += work[e] + stored0[e]
             if full:
@@ -387,7 +387,7 @@ def _run_one(mass, params, bp, start, settle_steps, trans, ends, levers, law, s_
                 out_f[s, e] = f[e]
                 out_w[s, e] = work[e] + stored0[e]
                 out_st[s, e] = st
-                out_state[s, e] = state[e, 0]
+                out_state[s, e] = state[e * laws.N_STATE]
         out_energy[s, 0] = kinetic
         out_energy[s, 1] = leapfrog
         out_energy[s, 2] = potential
@@ -408,32 +408,51 @@ def _run_one(mass, params, bp, start, settle_steps, trans, ends, levers, law, s_
                 out_sense[s, k] = bsf
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, error_model="numpy")
+def _outputs(n_var, n_samples, n_dof, n_el, n_sense, full):
+    rows = n_samples if full else 0
+    return (np.empty((n_var, n_samples, n_sense)), np.empty((n_var, n_samples, N_ENERGY)),
+            np.empty((n_var, rows, n_dof)), np.empty((n_var, rows, n_dof)),
+            np.empty((n_var, rows, n_dof)), np.empty((n_var, rows, n_el)),
+            np.empty((n_var, rows, n_el)), np.empty((n_var, rows, n_el)),
+            np.empty((n_var, rows, n_el)), np.empty((n_var, rows, n_el)))
+
+
+@njit(cache=True, error_model="numpy")
+def _run_variant(j, out, mass, params, bp, start, settle_steps, trans, ends, levers, law, s_kind,
+                 s_index, s_x, motion, gravity, h, substeps, n_samples, t0, full):
+    _run_one(mass[j], params[j], bp[j], start[j], settle_steps[j], trans, ends, levers, law,
+             s_kind, s_index, s_x, motion, gravity, h, substeps, n_samples, t0, full,
+             out[0][j], out[1][j], out[2][j], out[3][j], out[4][j], out[5][j], out[6][j],
+             out[7][j], out[8][j], out[9][j])
+
+
+@njit(cache=True, error_model="numpy")
 def run_kernel(mass, params, bp, start, settle_steps, trans, ends, levers, law, s_kind, s_index,
                s_x, motion, gravity, h, substeps, n_samples, t0, full):
     """Integrate ``V`` variants (leading axis of ``mass``, ``params``, ``bp``, ``start``,
-    ``settle_steps``); returns sensors (V, S, K), energy terms (V, S, N_ENERGY) and, when
-    ``full``, the state per sample (else empty arrays)."""
-    n_var = mass.shape[0]
-    n_dof = mass.shape[1]
-    n_el = law.size
-    out_sense = np.empty((n_var, n_samples, s_kind.size))
-    out_energy = np.empty((n_var, n_samples, N_ENERGY))
-    rows = n_samples if full else 0
-    out_u = np.empty((n_var, rows, n_dof))
-    out_v = np.empty((n_var, rows, n_dof))
-    out_a = np.empty((n_var, rows, n_dof))
-    out_d = np.empty((n_var, rows, n_el))
-    out_f = np.empty((n_var, rows, n_el))
-    out_w = np.empty((n_var, rows, n_el))
-    out_st = np.empty((n_var, rows, n_el))
-    out_state = np.empty((n_var, rows, n_el))
-    for j in prange(n_var):
-        _run_one(mass[j], params[j], bp[j], start[j], settle_steps[j], trans, ends, levers, law,
-                 s_kind, s_index, s_x, motion, gravity, h, substeps, n_samples, t0, full,
-                 out_sense[j], out_energy[j], out_u[j], out_v[j], out_a[j], out_d[j], out_f[j],
-                 out_w[j], out_st[j], out_state[j])
-    return out_sense, out_energy, out_u, out_v, out_a, out_d, out_f, out_w, out_st, out_state
+    ``settle_steps``) one after the other; returns sensors (V, S, K), energy terms
+    (V, S, N_ENERGY) and, when ``full``, the state per sample (else empty arrays)."""
+    out = _outputs(mass.shape[0], n_samples, mass.shape[1], law.size, s_kind.size, full)
+    for j in range(mass.shape[0]):
+        _run_variant(j, out, mass, params, bp, start, settle_steps, trans, ends, levers, law,
+                     s_kind, s_index, s_x, motion, gravity, h, substeps, n_samples, t0, full)
+    return out
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def run_kernel_parallel(mass, params, bp, start, settle_steps, trans, ends, levers, law, s_kind,
+                        s_index, s_x, motion, gravity, h, substeps, n_samples, t0, full):
+    """:func:`run_kernel` with the variants spread over the cores (the same per-variant code,
+    so the same samples)."""
+    out = _outputs(mass.shape[0], n_samples, mass.shape[1], law.size, s_kind.size, full)
+    for j in prange(mass.shape[0]):
+        _run_variant(j, out, mass, params, bp, start, settle_steps, trans, ends, levers, law,
+                     s_kind, s_index, s_x, motion, gravity, h, substeps, n_samples, t0, full)
+    return out
+
+
+PARALLEL_FROM = 8  # variants; fewer run on one core (no thread start-up)
 
 
 @dataclass(frozen=True)
@@ -473,7 +492,9 @@ def run_model(m: ModelArrays, full: bool = True) -> list[RawResult]:
     """Run every variant of ``m``; one :class:`RawResult` each."""
     t = m.topology
     v = m.variants
-    out = run_kernel(np.stack([x.mass for x in v]), np.stack([x.params for x in v]),
+    kernel = run_kernel_parallel if len(v) >= PARALLEL_FROM else run_kernel
+    out = kernel(np.stack([x.mass for x in v]),
+                     np.stack([x.params.ravel() for x in v]),
                      np.stack([x.base for x in v]), np.stack([x.start for x in v]),
                      np.array([x.settle_steps for x in v], dtype=np.int64), t.translational,
                      t.ends, t.levers, t.law, t.sensor_kind, t.sensor_index, t.sensor_x,

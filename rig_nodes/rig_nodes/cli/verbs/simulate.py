@@ -18,8 +18,12 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="PATH=VALUE",
                    help="override a scenario parameter (repeatable)")
     p.add_argument("--format", choices=("mcap", "csv"), default="mcap")
-    p.add_argument("--seed", type=int, default=0, help="seed of the sensor-noise generator")
+    p.add_argument("--seed", type=int, default=0,
+                   help="seed of the sensor-noise generator and of the repeats' scatter")
     p.add_argument("--noise", action="store_true", help="add the scenario's DAQ sensor noise")
+    p.add_argument("--repeats", type=int, default=0, metavar="N",
+                   help="N repeats with the scenario's test-to-test scatter, each written to "
+                        "repeat-<k>/ and their average to average/")
     p.add_argument("--out", required=True, type=Path, help="output folder (must not exist)")
 
 
@@ -27,31 +31,55 @@ def run(args: argparse.Namespace) -> int:
     from rig_nodes.core.cfc import filter_channelset
     from rig_nodes.core.io.atomic import atomic_directory
     from rig_nodes.report.json_report import criteria_of, write_json
-    from sim_nodes.solver import load_scenario, simulate
+    from sim_nodes.solver import load_scenario, simulate, simulate_batch
+    from sim_nodes.solver.repeats import average, draw_repeats
 
     overrides = list(args.overrides) + (["daq.enabled=true"] if args.noise else [])
     scenario = load_scenario(args.scenario, overrides)
     t_wall = time.perf_counter()
-    result = simulate(scenario, seed=args.seed)
+    if args.repeats:
+        repeats = draw_repeats(scenario, args.repeats, args.seed)
+        results = simulate_batch(repeats, seeds=[args.seed + k for k in range(len(repeats))])
+    else:
+        results = [simulate(scenario, seed=args.seed)]
     wall = time.perf_counter() - t_wall
-    raw = result.channels
-    filtered = filter_channelset(raw)
-    criteria = criteria_of(filtered)
-    report = simulation_report(scenario.name, result.events, filtered, criteria)
-    with atomic_directory(args.out) as tmp:
+
+    def write(folder: Path, raw: ChannelSet, events: dict[str, float]) -> list[dict]:
+        filtered = filter_channelset(raw)
+        criteria = criteria_of(filtered)
+        report = simulation_report(scenario.name, events, filtered, criteria)
+        folder.mkdir(parents=True, exist_ok=True)
         if args.format == "csv":
             from rig_nodes.core.io.csv_io import write_channel_csv
 
-            write_channel_csv(tmp / "channels.csv", raw)
+            write_channel_csv(folder / "channels.csv", raw)
         else:
             from msgs_py.bags import write_channelset_bag
 
-            write_channelset_bag(tmp / scenario.name, raw, test_id=scenario.name,
-                                 scenario=scenario.name, events=result.events, criteria=criteria,
+            write_channelset_bag(folder / scenario.name, raw, test_id=scenario.name,
+                                 scenario=scenario.name, events=events, criteria=criteria,
                                  filtered=filtered, filter_type=FILTER_CFC_SAE, cfc_class=180)
-        write_json(tmp / "report.json", report)
+        write_json(folder / "report.json", report)
+        return criteria
+
+    with atomic_directory(args.out) as tmp:
+        if args.repeats:
+            summary = {"scenario": scenario.name, "seed": args.seed, "repeats": []}
+            for k, (s, r) in enumerate(zip(repeats, results, strict=True), start=1):
+                crit = write(tmp / f"repeat-{k}", r.channels, r.events)
+                summary["repeats"].append({
+                    "repeat": k, "pulse_peak_g": s.get("pulse.peak_g") if s.has("pulse") else None,
+                    "cushion_gap_m": s.get("cushion.gap_m"), "criteria": crit})
+            criteria = write(tmp / "average", average([r.channels for r in results]),
+                             results[0].events)
+            summary["average"] = {"criteria": criteria}
+            write_json(tmp / "report.json", summary)
+        else:
+            criteria = write(tmp, results[0].channels, results[0].events)
     print(format_criteria(criteria))
-    print(f"\nsimulated {raw.n_samples / raw.fs:.3f} s in {wall:.3f} s wall; wrote {args.out}")
+    raw = results[0].channels
+    what = f"{len(results)} repeats of " if args.repeats else ""
+    print(f"\nsimulated {what}{raw.n_samples / raw.fs:.3f} s in {wall:.3f} s wall; wrote {args.out}")
     return 0
 
 
@@ -59,7 +87,8 @@ def simulation_report(scenario: str, events: dict[str, float], filtered: Channel
                       criteria: list[dict]) -> dict:
     from rig_nodes.core.drop_figures import drop_figures
 
-    figures = drop_figures(filtered).to_dict() if "lumbar_fz" in filtered.channels else {}
+    figures = drop_figures(filtered).to_dict() if {"lumbar_fz", "seat_ea_fz", "seat_stroke"} \
+        <= set(filtered.channels) else {}
     return {"scenario": scenario, "sample_rate_hz": filtered.fs, "t0_s": filtered.t0,
             "n_samples": filtered.n_samples, "events": events,
             "criteria_filter": "CFC per catalogue default (SAE J211-1)", "criteria": criteria,

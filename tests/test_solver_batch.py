@@ -1,0 +1,35 @@
+"""Many variants of one rig in one kernel call: each gives the samples of its own run."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from sim_nodes.solver import load_scenario, simulate, simulate_batch
+from sim_nodes.solver.model import PARALLEL_FROM, assemble_variants
+
+
+def _variants(n: int) -> list:
+    base = load_scenario("drop-3m05")
+    return [base.with_overrides([f"elements.seat_ea.plateau_n={10500.0 + 150.0 * k}",
+                                 f"bodies.torso.mass_kg={30.0 + 0.2 * k}"]) for k in range(n)]
+
+
+@pytest.mark.parametrize("n", [3, PARALLEL_FROM + 2])  # serial and parallel kernels
+def test_each_variant_of_a_batch_is_bit_identical_to_its_single_run(n):
+    scenarios = _variants(n)
+    batch = simulate_batch(scenarios, full=True)
+    for k in (0, n // 2, n - 1):
+        single = simulate(scenarios[k])
+        for name, values in single.channels.channels.items():
+            assert np.array_equal(batch[k].channels.channels[name], values), (k, name)
+        assert np.array_equal(batch[k].energy.balance_error, single.energy.balance_error)
+    # and the variants really differ
+    peaks = [r.channels.channels["seat_ea_fz"].max() for r in batch]
+    assert len(set(peaks)) == n
+
+
+def test_variants_must_share_the_rig():
+    base = load_scenario("drop-3m05")
+    other = base.with_overrides(["elements.lumbar.law=contact"])
+    with pytest.raises(ValueError, match="share"):
+        assemble_variants([base, other])
