@@ -14,6 +14,7 @@ import pytest
 
 from msgs_py.bags import read_bag
 from msgs_py.catalogue import DROP_RIG_CHANNELS
+from rig_nodes.cli.verbs.demo import DESIGN_VALUE_OVERRIDES
 from rig_nodes.nodes.graph import Graph, executable
 
 EXECUTABLES = {"sim_nodes": ["simulator"],
@@ -63,7 +64,7 @@ def test_demo_as_processes_loses_no_sample(tmp_path, transport):
     assert len(comparison["channels"]) == len(DROP_RIG_CHANNELS)
     # the design-value twin against the as-tested bag: the seat strokes further, the structure
     # below it agrees
-    assert report["overrides"] == ["seat.ea.rate_factor=1.0"] and "design-value twin" in proc.stdout
+    assert report["overrides"] == list(DESIGN_VALUE_OVERRIDES) and "design-value twin" in proc.stdout
     scores = {e["channel"]: e for e in comparison["channels"]}
     assert scores["seat_stroke"]["peak"]["max"]["rel_error"] > 0.1
     assert scores["seat_stroke"]["iso18571"]["R"] < scores["subfloor_stroke_front"]["iso18571"]["R"]

@@ -19,7 +19,7 @@ SCENARIO = "drop-3m05"
 # The twin the demo compares with the as-tested bag: the seat absorber at its 11 kN sizing
 # (the scenario is calibrated to the 12.3 kN the test measured). NOTE: this override path
 # belongs to the solver's scenario schema and may change with the solver being rebuilt.
-DESIGN_VALUE_OVERRIDES = ("seat.ea.rate_factor=1.0",)
+DESIGN_VALUE_OVERRIDES = ("elements.seat_ea.rate_factor=1.0",)
 REFERENCE_BAG = (Path(os.environ.get("RIGTWIN_ROOT", Path(__file__).resolve().parents[4]))
                  / "bags" / "drop-3m05-as-tested")
 
