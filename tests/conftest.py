@@ -38,3 +38,13 @@ REAL_DATA = Path(__file__).resolve().parent / "data"
 def real_data() -> Path:
     """The real measured data kept in the repository (tests/data, see its README)."""
     return REAL_DATA
+
+
+# The one short test the multi-process and real-client tests run: 0.1 s after first contact
+# (scenario overrides as the simulator's `overrides` parameter takes them).
+SHORT_TEST_OVERRIDES = ["record.duration_s=0.1"]
+
+
+@pytest.fixture(scope="session")
+def short_test() -> list[str]:
+    return list(SHORT_TEST_OVERRIDES)

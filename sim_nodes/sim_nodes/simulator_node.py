@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import time
 
-from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.node import Node
 from rigtwin_interfaces.msg import TestEvent
 
@@ -16,6 +15,7 @@ from msgs_py import topics
 from msgs_py.blocks import block_size_for, iter_blocks
 from msgs_py.messages import test_event
 from msgs_py.ros.messages import live
+from msgs_py.ros.params import Param, declare_parameters, in_range, non_negative, one_of, positive, required
 from msgs_py.ros.runtime import LATCHED_QOS, run_node, stop_soon
 from msgs_py.ros.streams import StreamPublisher, stream_topics
 from sim_nodes.solver import load_scenario, simulate
@@ -23,33 +23,36 @@ from sim_nodes.solver import load_scenario, simulate
 
 class SimulatorNode(Node):
     MAX_PERIODS_PER_TICK = 2
+    BLOCK_PERIOD_RANGE = (0.001, 0.1)  # s: 1 ms to 100 ms of samples per block
 
     def __init__(self, **node_options) -> None:
         super().__init__("simulator", **node_options)
-        p = self.declare_parameter
-        p("scenario", "drop-3m05", ParameterDescriptor(description="scenario name or YAML path"))
-        p("overrides", [""], ParameterDescriptor(description="PATH=VALUE scenario overrides"))
-        p("seed", 0, ParameterDescriptor(description="seed of the sensor-noise generator"))
-        p("noise", False, ParameterDescriptor(description="add the scenario's DAQ sensor noise"))
-        p("paced", True, ParameterDescriptor(description="publish in wall-clock time"))
-        p("block_period", 0.010, ParameterDescriptor(description="s of samples per block"))
-        p("transport", "blocks", ParameterDescriptor(
-            description="blocks (a SampleBlock per channel) or frames (one SampleFrame per "
-                        "block period, for fast unpaced runs)"))
-        p("test_id", "", ParameterDescriptor(description="test id (default: scenario-<time>)"))
-        p("namespace", "", ParameterDescriptor(description="topic namespace"))
-        p("wait_for_subscribers", 0, ParameterDescriptor(
-            description="wait until every raw topic has this many subscribers"))
-        p("wait_for_filtered_subscribers", 0, ParameterDescriptor(
-            description="... and every filtered topic this many (graph-wide count)"))
-        p("wait_for_event_subscribers", 0, ParameterDescriptor(
-            description="... and the events topic this many matched subscriptions"))
-        p("wait_timeout", 30.0, ParameterDescriptor(description="s to wait for subscribers"))
-        p("start_delay", 0.0, ParameterDescriptor(description="s to wait after matching"))
-        p("unpaced_speed", 0.0, ParameterDescriptor(
-            description="when unpaced: at most this many times real time (0: no limit)"))
-        p("exit_when_done", True, ParameterDescriptor(description="stop the node after END"))
-        g = lambda name: self.get_parameter(name).value  # noqa: E731
+        # one test per process: every parameter is fixed at start (read-only)
+        values = declare_parameters(self, [
+            Param("scenario", "drop-3m05", "scenario name or YAML path", required),
+            Param("overrides", [""], "PATH=VALUE scenario overrides"),
+            Param("seed", 0, "seed of the sensor-noise generator", non_negative),
+            Param("noise", False, "add the scenario's DAQ sensor noise"),
+            Param("paced", True, "publish in wall-clock time"),
+            Param("block_period", 0.010, f"s of samples per block ({self.BLOCK_PERIOD_RANGE[0]} "
+                  f"to {self.BLOCK_PERIOD_RANGE[1]})", in_range(*self.BLOCK_PERIOD_RANGE)),
+            Param("transport", "blocks", "blocks (a SampleBlock per channel) or frames (one "
+                  "SampleFrame per block period, for fast unpaced runs)", one_of(topics.TRANSPORTS)),
+            Param("test_id", "", "test id (default: scenario-<time>)"),
+            Param("namespace", "", "topic namespace"),
+            Param("wait_for_subscribers", 0, "wait until every raw topic has this many "
+                  "subscribers", non_negative),
+            Param("wait_for_filtered_subscribers", 0, "... and every filtered topic this many "
+                  "(graph-wide count)", non_negative),
+            Param("wait_for_event_subscribers", 0, "... and the events topic this many matched "
+                  "subscriptions", non_negative),
+            Param("wait_timeout", 30.0, "s to wait for subscribers", positive),
+            Param("start_delay", 0.0, "s to wait after matching", non_negative),
+            Param("unpaced_speed", 0.0, "when unpaced: at most this many times real time "
+                  "(0: no limit)", non_negative),
+            Param("exit_when_done", True, "stop the node after END"),
+        ])
+        g = values.__getitem__
 
         overrides = [s for s in g("overrides") if s]
         if g("noise"):
@@ -60,9 +63,7 @@ class SimulatorNode(Node):
         self.test_id = g("test_id") or f"{self.scenario.name}-{time.strftime('%Y%m%dT%H%M%S')}"
         self.ns = g("namespace")
         self.paced = bool(g("paced"))
-        self.block_period = float(g("block_period"))
-        if not self.block_period > 0:
-            raise ValueError("parameter block_period must be > 0")
+        self.block_period = g("block_period")
         self.block_size = block_size_for(chset.fs, self.block_period)
         self.streams = StreamPublisher(self, "raw", self.ns, list(chset.channels), g("transport"))
         self._filtered_topics = stream_topics("filtered", self.ns, chset.channels,
@@ -75,9 +76,7 @@ class SimulatorNode(Node):
         self._wait_deadline = time.monotonic() + float(g("wait_timeout"))
         self._start_delay = float(g("start_delay"))
         self._exit_when_done = bool(g("exit_when_done"))
-        unpaced_speed = float(g("unpaced_speed"))
-        if not unpaced_speed >= 0:
-            raise ValueError("parameter unpaced_speed must be >= 0")
+        unpaced_speed = g("unpaced_speed")
         # None: no limit (every block is due at once, the per-tick cap still applies)
         self.speed = 1.0 if self.paced else (unpaced_speed or None)
         self._t_start: float | None = None  # monotonic time of the first block

@@ -7,6 +7,7 @@ from collections.abc import Callable
 
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rclpy._rclpy_pybind11 import RCLError
 from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
@@ -87,9 +88,19 @@ def make_executor(context=None):
     return EventsExecutor(context=context)
 
 
+def rcl_reason(err: Exception) -> str:
+    """The user's part of an rcl error: without rcl's prefix and its source locations."""
+    text = str(err).replace("failed to initialize rcl: ", "")
+    return text.split(", at /")[0].strip()
+
+
 def run_node(factory: Callable[[], Node], args: list[str] | None = None) -> int:
     """Spin one node until it asks to stop (``node.done``) or SIGINT/SIGTERM; always clean up."""
-    rclpy.init(args=args if args is not None else sys.argv)
+    try:
+        rclpy.init(args=args if args is not None else sys.argv)
+    except RCLError as err:  # e.g. a malformed --ros-args rule or a missing params file
+        print(f"error: {rcl_reason(err)}", file=sys.stderr)
+        return 2
     node = None
     code = 0
     try:

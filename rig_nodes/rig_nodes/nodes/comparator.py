@@ -6,17 +6,17 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
-from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.node import Node
 from rigtwin_interfaces.msg import ComparisonReport, TestEvent
 
 from msgs_py import topics
 from msgs_py.assembly import StreamAssembly
 from msgs_py.blocks import Block
-from msgs_py.catalogue import DROP_RIG_CHANNELS
+from msgs_py.catalogue import CATALOGUE, DROP_RIG_CHANNELS
 from msgs_py.channelset import ChannelSet
 from msgs_py.messages import comparison_report, event_name
 from msgs_py.ros.messages import live
+from msgs_py.ros.params import Param, declare_parameters, each_one_of, non_negative, one_of, positive
 from msgs_py.ros.runtime import LATCHED_QOS, GapReporter, run_node, stop_soon
 from msgs_py.ros.streams import subscribe_stream
 from rig_nodes.core.compare.sets import SetComparison, channel_score_fields, compare_sets
@@ -37,31 +37,30 @@ class _Side(StreamAssembly):
 class ComparatorNode(Node):
     def __init__(self, **node_options) -> None:
         super().__init__("comparator", **node_options)
-        p = self.declare_parameter
-        p("namespace", "", ParameterDescriptor(description="namespace of the live rig"))
-        p("reference_namespace", "ref", ParameterDescriptor(
-            description="namespace of the reference (a bag player)"))
-        p("stage", "filtered", ParameterDescriptor(description="filtered or raw blocks"))
-        p("channels", list(DROP_RIG_CHANNELS), ParameterDescriptor(description="channels"))
-        p("report_period", 1.0, ParameterDescriptor(description="s between running reports"))
-        p("final_timeout", 5.0, ParameterDescriptor(
-            description="s after both ENDs to wait for incomplete channels"))
-        p("idle_end", 2.0, ParameterDescriptor(
-            description="s without new blocks after which a side without END events has ended"))
-        p("report_dir", "", ParameterDescriptor(description="write the final report files here"))
-        p("exit_when_done", False, ParameterDescriptor(description="stop after the final report"))
-        p("report_subscribers", 0, ParameterDescriptor(
-            description="with exit_when_done: subscriptions the final report must reach first"))
-        g = lambda name: self.get_parameter(name).value  # noqa: E731
-        stage = topics.check_stage(g("stage"), "parameter stage")
-        self.channels = list(g("channels"))
-        if not self.channels:
-            raise ValueError("parameter channels: at least one channel is needed")
+        values = declare_parameters(self, [
+            Param("namespace", "", "namespace of the live rig"),
+            Param("reference_namespace", "ref", "namespace of the reference (a bag player)"),
+            Param("stage", "filtered", "filtered or raw blocks", one_of(topics.STAGES)),
+            Param("channels", list(DROP_RIG_CHANNELS), "channels",
+                  each_one_of(CATALOGUE, "channel", empty_ok=False)),
+            Param("report_period", 1.0, "s between running reports", positive, dynamic=True),
+            Param("final_timeout", 5.0, "s after both ENDs to wait for incomplete channels",
+                  positive, dynamic=True),
+            Param("idle_end", 2.0, "s without new blocks after which a side without END events "
+                  "has ended", positive, dynamic=True),
+            Param("report_dir", "", "write the final report files here"),
+            Param("exit_when_done", False, "stop after the final report"),
+            Param("report_subscribers", 0, "with exit_when_done: subscriptions the final report "
+                  "must reach first", non_negative),
+        ], on_change=self._on_parameters)
+        g = values.__getitem__
+        stage = g("stage")
+        self.channels = [c for c in g("channels") if c]
         self.report_dir = g("report_dir")
-        self.final_timeout = float(g("final_timeout"))
-        self.idle_end = float(g("idle_end"))
-        self.exit_when_done = bool(g("exit_when_done"))
-        self.report_subscribers = int(g("report_subscribers"))
+        self.final_timeout = g("final_timeout")
+        self.idle_end = g("idle_end")
+        self.exit_when_done = g("exit_when_done")
+        self.report_subscribers = g("report_subscribers")
         self.gaps = GapReporter(self)
         self.sides = {"test": _Side(self.channels), "reference": _Side(self.channels)}
         self.pub = self.create_publisher(ComparisonReport, topics.comparison_topic(g("namespace")),
@@ -72,13 +71,31 @@ class ComparatorNode(Node):
                                  s, blocks, test_id))
             self.create_subscription(TestEvent, topics.events_topic(ns),
                                      lambda m, s=side: self.on_event(s, m), LATCHED_QOS)
-        self.create_timer(float(g("report_period")), self.on_timer)
+        self.timer = self.create_timer(g("report_period"), self.on_timer)
         self.changed = False
         self.both_ended_at: float | None = None
         self.final_result: dict | None = None
         self.done = False
 
+    def _on_parameters(self, changed: dict) -> None:
+        if "report_period" in changed:
+            self.destroy_timer(self.timer)
+            self.timer = self.create_timer(changed["report_period"], self.on_timer)
+        self.final_timeout = changed.get("final_timeout", self.final_timeout)
+        self.idle_end = changed.get("idle_end", self.idle_end)
+
+    def _new_test(self, side: str, test_id: str) -> None:
+        """A side starts a new test (e.g. a looping player): forget that side's last test,
+        and a final comparison already made, so the new pair is compared afresh."""
+        s = self.sides[side]
+        if s.test_id and test_id != s.test_id:
+            s.reset()
+            self.both_ended_at = None
+            self.final_result = None
+        s.test_id = test_id
+
     def on_blocks(self, side: str, blocks: list[Block], test_id: str) -> None:
+        self._new_test(side, test_id)
         s = self.sides[side]
         for gap in s.add_blocks(blocks):
             self.gaps.report(gap, f"{side}/{gap.channel_id}")
@@ -88,8 +105,9 @@ class ComparatorNode(Node):
         self._final_if_complete()
 
     def on_event(self, side: str, msg: TestEvent) -> None:
-        s = self.sides[side]
         name = event_name(msg)
+        self._new_test(side, msg.test_id)
+        s = self.sides[side]
         s.events[name] = msg.test_time
         s.test_id = msg.test_id
         if name == "end":

@@ -4,16 +4,16 @@ from __future__ import annotations
 
 import time
 
-from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.node import Node
 from rigtwin_interfaces.msg import CriteriaReport, TestEvent
 
 from msgs_py import topics
 from msgs_py.assembly import StreamAssembly
 from msgs_py.blocks import Block
-from msgs_py.catalogue import DROP_RIG_CHANNELS, check_channels
+from msgs_py.catalogue import CATALOGUE, DROP_RIG_CHANNELS
 from msgs_py.messages import criteria_report, event_name
 from msgs_py.ros.messages import live
+from msgs_py.ros.params import Param, declare_parameters, each_one_of, non_negative, one_of, positive
 from msgs_py.ros.runtime import LATCHED_QOS, GapReporter, run_node, stop_soon
 from msgs_py.ros.streams import subscribe_stream
 from rig_nodes.core.criteria import evaluate
@@ -23,33 +23,39 @@ from rig_nodes.report.json_report import criteria_dicts, write_json
 class EvaluatorNode(Node):
     def __init__(self, **node_options) -> None:
         super().__init__("evaluator", **node_options)
-        p = self.declare_parameter
-        p("namespace", "", ParameterDescriptor(description="topic namespace of the rig"))
-        p("source", "filtered", ParameterDescriptor(description="filtered or raw blocks"))
-        p("channels", list(DROP_RIG_CHANNELS), ParameterDescriptor(description="channels to evaluate"))
-        p("report_period", 0.1, ParameterDescriptor(description="s between running reports"))
-        p("final_timeout", 10.0, ParameterDescriptor(
-            description="s after END to wait for channels that are still incomplete"))
-        p("report_path", "", ParameterDescriptor(description="write the final report.json here"))
-        p("exit_when_done", False, ParameterDescriptor(description="stop after the final report"))
-        p("report_subscribers", 0, ParameterDescriptor(
-            description="with exit_when_done: subscriptions the final report must reach first"))
-        g = lambda name: self.get_parameter(name).value  # noqa: E731
-        ns, source = g("namespace"), g("source")
-        topics.check_stage(source, "parameter source")
-        channels = self.channels = check_channels(g("channels"), "parameter channels")
-        self.report_path = g("report_path")
-        self.final_timeout = float(g("final_timeout"))
-        self.exit_when_done = bool(g("exit_when_done"))
-        self.report_subscribers = int(g("report_subscribers"))
+        values = declare_parameters(self, [
+            Param("namespace", "", "topic namespace of the rig"),
+            Param("source", "filtered", "filtered or raw blocks", one_of(topics.STAGES)),
+            Param("channels", list(DROP_RIG_CHANNELS), "channels to evaluate",
+                  each_one_of(CATALOGUE, "channel", empty_ok=False)),
+            Param("report_period", 0.1, "s between running reports", positive, dynamic=True),
+            Param("final_timeout", 10.0, "s after END to wait for channels that are still "
+                  "incomplete", positive, dynamic=True),
+            Param("report_path", "", "write the final report.json here"),
+            Param("exit_when_done", False, "stop after the final report"),
+            Param("report_subscribers", 0, "with exit_when_done: subscriptions the final report "
+                  "must reach first", non_negative),
+        ], on_change=self._on_parameters)
+        ns, source = values["namespace"], values["source"]
+        self.channels = [c for c in values["channels"] if c]
+        self.report_path = values["report_path"]
+        self.final_timeout = values["final_timeout"]
+        self.exit_when_done = values["exit_when_done"]
+        self.report_subscribers = values["report_subscribers"]
         self.gaps = GapReporter(self)
         self.pub = self.create_publisher(CriteriaReport, topics.criteria_topic(ns), LATCHED_QOS)
-        subscribe_stream(self, source, ns, channels, self.on_blocks)
+        subscribe_stream(self, source, ns, self.channels, self.on_blocks)
         self.create_subscription(TestEvent, topics.events_topic(ns), self.on_event, LATCHED_QOS)
-        self.create_timer(float(g("report_period")), self.on_timer)
+        self.timer = self.create_timer(values["report_period"], self.on_timer)
         self._reset()
         self.final_report: list[dict] | None = None
         self.done = False
+
+    def _on_parameters(self, changed: dict) -> None:
+        if "report_period" in changed:
+            self.destroy_timer(self.timer)
+            self.timer = self.create_timer(changed["report_period"], self.on_timer)
+        self.final_timeout = changed.get("final_timeout", self.final_timeout)
 
     def _reset(self) -> None:
         self.stream = StreamAssembly(self.channels)
@@ -58,6 +64,8 @@ class EvaluatorNode(Node):
         self._next_running = 0.0
 
     def on_blocks(self, blocks: list[Block], _stamp_ns: int, test_id: str) -> None:
+        if self.stream.test_id and test_id != self.stream.test_id:  # another test's blocks
+            self._reset()
         for gap in self.stream.add_blocks(blocks):
             self.gaps.report(gap, gap.channel_id)
         self.stream.test_id = test_id
@@ -66,7 +74,8 @@ class EvaluatorNode(Node):
 
     def on_event(self, msg: TestEvent) -> None:
         name = event_name(msg)
-        if name == "armed" and self.stream.end_index is not None:
+        if name == "armed" and (self.stream.end_index is not None
+                                or self.stream.test_id not in ("", msg.test_id)):
             self._reset()
         if name == "end":
             self.stream.end(msg.sample_index)

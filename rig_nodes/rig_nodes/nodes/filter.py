@@ -8,15 +8,15 @@ arrive aligned run as one stacked filter. The END event flushes the tails.
 from __future__ import annotations
 
 import numpy as np
-from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.node import Node
 from rigtwin_interfaces.msg import TestEvent
 
 from msgs_py import topics
 from msgs_py.assembly import StreamProgress
 from msgs_py.blocks import FILTER_TYPES, FILTER_VARIANTS, Block
-from msgs_py.catalogue import CATALOGUE, CFC_CLASSES, DROP_RIG_CHANNELS, check_channels
+from msgs_py.catalogue import CATALOGUE, CFC_CLASSES, DROP_RIG_CHANNELS
 from msgs_py.messages import event_name
+from msgs_py.ros.params import Param, declare_parameters, each_one_of, one_of
 from msgs_py.ros.runtime import LATCHED_QOS, GapReporter, run_node
 from msgs_py.ros.streams import StreamPublisher, subscribe_stream
 from rig_nodes.core.cfc import StreamingCfcFilter, warm_up
@@ -27,10 +27,13 @@ def parse_channel_classes(items: list[str], default: int) -> dict[str, int]:
     classes = {cid: default for cid in CATALOGUE}
     for item in items:
         cid, sep, value = item.partition("=")
-        if not sep or cid not in CATALOGUE:
-            raise ValueError(f"channel_cfc entry {item!r}: expected <catalogue channel>=<class>")
+        if not sep:
+            raise ValueError(f"entry {item!r}: expected <catalogue channel>=<class>")
+        if cid not in CATALOGUE:
+            raise ValueError(f"entry {item!r}: unknown channel {cid!r}")
         if not value.isdigit() or int(value) not in CFC_CLASSES:
-            raise ValueError(f"channel_cfc entry {item!r}: class must be one of {CFC_CLASSES}")
+            raise ValueError(f"entry {item!r}: the class is not one of "
+                             f"{', '.join(map(str, CFC_CLASSES))}")
         classes[cid] = int(value)
     return classes
 
@@ -59,41 +62,57 @@ class _Stream:
         return out
 
 
+def _check_channel_cfc(items: list[str]) -> None:
+    parse_channel_classes([s for s in items if s], CFC_CLASSES[0])
+
+
 class CfcFilterNode(Node):
     def __init__(self, **node_options) -> None:
         super().__init__("cfc_filter", **node_options)
-        self.declare_parameter("cfc", 180, ParameterDescriptor(
-            description="default CFC class (60, 180, 600, 1000)"))
-        self.declare_parameter("variant", "sae", ParameterDescriptor(
-            description="sae (SAE J211-1 Appendix C) or iso (ISO 6487)"))
-        self.declare_parameter("channel_cfc", [""], ParameterDescriptor(
-            description="per-channel classes, e.g. ['head_az=1000', 'lumbar_fz=600']"))
-        self.declare_parameter("channels", list(DROP_RIG_CHANNELS), ParameterDescriptor(
-            description="catalogue channels to filter"))
-        self.declare_parameter("namespace", "", ParameterDescriptor(
-            description="topic namespace of the rig (e.g. 'ref' for a replayed bag)"))
-        self.declare_parameter("transport", "blocks", ParameterDescriptor(
-            description="output as blocks (a SampleBlock per channel) or frames (one "
-                        "SampleFrame per input message); either input is taken"))
-        default = self.get_parameter("cfc").value
-        if default not in CFC_CLASSES:
-            raise ValueError(f"parameter cfc: {default} is not one of {CFC_CLASSES}")
-        self.variant = self.get_parameter("variant").value
-        if self.variant not in FILTER_VARIANTS:
-            raise ValueError(f"parameter variant: {self.variant!r} is not one of {', '.join(FILTER_VARIANTS)}")
-        overrides = [s for s in self.get_parameter("channel_cfc").value if s]
-        self.classes = parse_channel_classes(overrides, default)
-        ns = self.get_parameter("namespace").value
-        channels = check_channels(self.get_parameter("channels").value, "parameter channels")
+        # the filter settings may change at run time; they apply from the next test on
+        values = declare_parameters(self, [
+            Param("cfc", 180, f"default CFC class ({', '.join(map(str, CFC_CLASSES))}); "
+                  "a change applies from the next test", one_of(CFC_CLASSES), dynamic=True),
+            Param("variant", "sae", "sae (SAE J211-1 Appendix C) or iso (ISO 6487); from the "
+                  "next test", one_of(FILTER_VARIANTS), dynamic=True),
+            Param("channel_cfc", [""], "per-channel classes, e.g. ['head_az=1000', "
+                  "'lumbar_fz=600']; from the next test", _check_channel_cfc, dynamic=True),
+            Param("channels", list(DROP_RIG_CHANNELS), "catalogue channels to filter",
+                  each_one_of(CATALOGUE, "channel", empty_ok=False)),
+            Param("namespace", "", "topic namespace of the rig (e.g. 'ref' for a replayed bag)"),
+            Param("transport", "blocks", "output as blocks (a SampleBlock per channel) or "
+                  "frames (one SampleFrame per input message); either input is taken",
+                  one_of(topics.TRANSPORTS)),
+        ], on_change=self._on_parameters)
+        self.settings = {k: values[k] for k in ("cfc", "variant", "channel_cfc")}
+        self._apply_settings()
+        ns = values["namespace"]
+        channels = [c for c in values["channels"] if c]
         self.gaps = GapReporter(self)
         # key: the channel ids a filter runs over (one, or a frame's aligned channels of a class)
         self.streams: dict[tuple[str, ...], _Stream] = {}
-        self.out = StreamPublisher(self, "filtered", ns, channels,
-                                   self.get_parameter("transport").value)
+        self.out = StreamPublisher(self, "filtered", ns, channels, values["transport"])
         self.subs = subscribe_stream(self, "raw", ns, channels, self.on_blocks)
         self.create_subscription(TestEvent, topics.events_topic(ns), self.on_event, LATCHED_QOS)
         self.progress = StreamProgress(channels)
         warm_up()
+
+    def _on_parameters(self, changed: dict) -> None:
+        self.settings.update({k: v for k, v in changed.items() if k in self.settings})
+        if not self.streams:  # between tests: at once
+            self._apply_settings()
+
+    def _apply_settings(self) -> None:
+        self.variant = self.settings["variant"]
+        self.classes = parse_channel_classes([s for s in self.settings["channel_cfc"] if s],
+                                             self.settings["cfc"])
+
+    def _new_test(self, test_id: str) -> None:
+        """A new test starts: forget the last one's streams, take the current settings."""
+        self.progress.reset()
+        self.progress.test_id = test_id
+        self.streams.clear()
+        self._apply_settings()
 
     def _aligned_groups(self, blocks: list[Block]) -> list[list[Block]]:
         """The blocks grouped by CFC class, first index and length, in arrival order: each
@@ -105,6 +124,10 @@ class CfcFilterNode(Node):
         return list(groups.values())
 
     def on_blocks(self, blocks: list[Block], stamp_ns: int, test_id: str) -> None:
+        if test_id != self.progress.test_id:
+            if self.progress.next_index:  # blocks of another test than the one running
+                self._new_test(test_id)
+            self.progress.test_id = test_id
         out: list[Block] = []
         for group in self._aligned_groups(blocks):
             key = tuple(b.channel_id for b in group)
@@ -126,7 +149,7 @@ class CfcFilterNode(Node):
         # Events travel on their own topic, so END may overtake the last blocks: each stream
         # is flushed once its input has reached END's sample index.
         if event_name(msg) == "armed":
-            self.progress.reset()
+            self._new_test(msg.test_id)
         if event_name(msg) != "end":
             return
         self.progress.end(msg.sample_index)

@@ -1,17 +1,28 @@
 """Bag player node: replays the sample blocks (or frames) and test events of a rosbag2 bag (MCAP or
-sqlite3) under a namespace of choice (e.g. /ref), at the recorded rate, scaled, or as fast as
-the subscribers take it. Messages go out exactly as recorded (serialised CDR, no re-encoding)."""
+sqlite3) under a namespace of choice (e.g. /ref), like the DAQ that recorded them.
+
+Pacing follows the samples, not the recorder: a block goes out at the time of its first sample
+(first-sample index / sample rate) relative to the first block, so ``rate:=1`` is real time
+whatever speed the bag was recorded at; ``rate`` scales it, 0 is as fast as the subscribers take
+it. A bag whose blocks carry no usable sample indices (a foreign bag: no sample rate, or indices
+that do not advance) is paced by its receive stamps instead, and the player says so. Test events
+go out in their recorded order among the blocks. On the first pass messages go out exactly as
+recorded (serialised CDR); with ``loop:=true`` each further pass is a new test: the same samples
+and events under the test id ``<recorded id>-loop<N>``, so consumers start afresh on it.
+"""
 from __future__ import annotations
 
 import time
 from pathlib import Path
 
-from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.node import Node
+from rclpy.serialization import deserialize_message, serialize_message
 from rigtwin_interfaces.msg import SampleBlock, SampleFrame, TestEvent
 
 from msgs_py import interfaces, topics
 from msgs_py.bags import BagError, open_bag
+from msgs_py.cdr import decode_blocks, encode_sample_block, encode_sample_frame
+from msgs_py.ros.params import Param, declare_parameters, each_one_of, non_negative, positive, required
 from msgs_py.ros.runtime import LATCHED_QOS, STREAM_QOS, run_node, stop_soon
 
 _REPLAYED = {interfaces.SAMPLE_BLOCK: (SampleBlock, STREAM_QOS),
@@ -33,54 +44,120 @@ def load_messages(path: Path) -> list[tuple[str, str, int, bytes]]:
     return out
 
 
+def replay_times(messages: list[tuple[str, str, int, bytes]]) -> tuple[list[float], str | None]:
+    """When each message is due, in s of the recording from its first block, and why the
+    receive stamps had to be used instead of the sample indices (None when they were not).
+
+    A block or frame is due at its first sample (index / sample rate); an event, with the
+    message recorded before it. The times never go backwards (bag order is kept)."""
+    sample_s: list[float | None] = []
+    last: dict[tuple[str | None, str], int] = {}  # (stage, channel) -> last first index
+    reason = None
+    for rel, msgtype, _stamp, cdr in messages:
+        if msgtype == interfaces.TEST_EVENT:
+            sample_s.append(None)
+            continue
+        blocks = decode_blocks(cdr, msgtype == interfaces.SAMPLE_FRAME)[0]
+        if not blocks:
+            sample_s.append(None)
+            continue
+        stage = topics.stage_of(rel)
+        for b in blocks:
+            key = (stage, b.channel_id)
+            if not b.sample_rate > 0:
+                reason = reason or f"channel {b.channel_id} has no sample rate"
+            elif b.first_index <= last.get(key, b.first_index - 1):
+                reason = reason or f"the sample indices of {stage} {b.channel_id} do not advance"
+            last[key] = b.first_index
+        first = blocks[0]
+        sample_s.append(first.first_index / first.sample_rate if first.sample_rate > 0 else None)
+    if reason is not None or all(t is None for t in sample_s):
+        reason = reason or "the bag has no sample blocks"
+        t0 = messages[0][2]
+        return [(m[2] - t0) * 1e-9 for m in messages], reason
+    t0 = min(t for t in sample_s if t is not None)
+    times, due = [], 0.0
+    for t in sample_s:
+        due = max(due, t - t0) if t is not None else due
+        times.append(due)
+    return times, None
+
+
+def retitled(msgtype: str, cdr: bytes, test_id: str) -> bytes:
+    """The message ``cdr`` with its test id replaced (samples, indices and stamps kept)."""
+    if msgtype == interfaces.TEST_EVENT:
+        msg = deserialize_message(cdr, TestEvent)
+        msg.test_id = test_id
+        return serialize_message(msg)
+    frame = msgtype == interfaces.SAMPLE_FRAME
+    blocks, stamp_ns, _ = decode_blocks(cdr, frame)
+    if frame:
+        return encode_sample_frame(blocks, stamp_ns, test_id)
+    return encode_sample_block(blocks[0], stamp_ns, test_id)
+
+
+def recorded_test_id(msgtype: str, cdr: bytes) -> str:
+    if msgtype == interfaces.TEST_EVENT:
+        return deserialize_message(cdr, TestEvent).test_id
+    return decode_blocks(cdr, msgtype == interfaces.SAMPLE_FRAME)[2]
+
+
 class PlayerNode(Node):
     BURST_BYTES = 160_000
 
     def __init__(self, **node_options) -> None:
         super().__init__("player", **node_options)
-        p = self.declare_parameter
-        p("bag", "", ParameterDescriptor(description="bag folder or .mcap/.db3 file (required)"))
-        p("namespace", "ref", ParameterDescriptor(description="namespace to replay under"))
-        p("rate", 1.0, ParameterDescriptor(
-            description="speed factor on the recorded timing; 0 = as fast as subscribers take it"))
-        p("start_offset", 0.0, ParameterDescriptor(description="s of the recording to skip"))
-        p("stages", ["raw", "filtered"], ParameterDescriptor(
-            description="which sample-block stages to replay (raw, filtered)"))
-        p("loop", False, ParameterDescriptor(description="start over at the end"))
-        p("wait_for_subscribers", 0, ParameterDescriptor(
-            description="wait until a sample-block topic and the events topic have this many "
-                        "subscribers"))
-        p("wait_timeout", 30.0, ParameterDescriptor(description="s to wait for subscribers"))
-        p("exit_when_done", True, ParameterDescriptor(description="stop after the last message"))
-        g = lambda name: self.get_parameter(name).value  # noqa: E731
-        if not g("bag"):
-            raise ValueError("parameter bag: the bag path is required")
-        self.rate = float(g("rate"))
-        if self.rate < 0:
-            raise ValueError("parameter rate must be >= 0")
+        values = declare_parameters(self, [
+            Param("bag", "", "bag folder or .mcap/.db3 file (required)", required),
+            Param("namespace", "ref", "namespace to replay under"),
+            Param("rate", 1.0, "speed factor on the sample time (1 = real time); 0 = as fast as "
+                  "subscribers take it", non_negative, dynamic=True),
+            Param("start_offset", 0.0, "s of the recording to skip", non_negative),
+            Param("stages", ["raw", "filtered"], "which sample-block stages to replay (raw, "
+                  "filtered)", each_one_of(topics.STAGES, "stage", empty_ok=False)),
+            Param("loop", False, "start over at the end, as a new test (test id <id>-loop<N>)",
+                  dynamic=True),
+            Param("wait_for_subscribers", 0, "wait until a sample-block topic and the events "
+                  "topic have this many subscribers", non_negative),
+            Param("wait_timeout", 30.0, "s to wait for subscribers", positive),
+            Param("exit_when_done", True, "stop after the last message (unless looping)"),
+        ], on_change=self._on_parameters)
+        g = values.__getitem__
+        self.rate = g("rate")
         stages = set(g("stages"))
         messages = [m for m in load_messages(Path(g("bag")))
                     if m[1] == interfaces.TEST_EVENT or topics.stage_of(m[0]) in stages]
-        if not messages:
+        if not any(m[1] != interfaces.TEST_EVENT for m in messages):
             raise ValueError(f"parameter stages: the bag has no {sorted(stages)} blocks")
-        t_first = messages[0][2]
-        offset_ns = int(float(g("start_offset")) * 1e9)
+        times, stamps_because = replay_times(messages)
+        if stamps_because is not None:
+            self.get_logger().warning(f"pacing by the bag's receive stamps: {stamps_because}")
+        else:
+            self.get_logger().info("pacing by sample time (first-sample index / sample rate)")
+        self.paced_by = "receive stamps" if stamps_because else "sample time"
+        offset = g("start_offset")
         # events are kept whatever the offset: they carry the test's time base
-        self.messages = [m for m in messages if m[2] - t_first >= offset_ns
-                         or m[1] == interfaces.TEST_EVENT]
-        self.t_first = t_first + offset_ns
+        kept = [(m, t) for m, t in zip(messages, times, strict=True)
+                if t >= offset or m[1] == interfaces.TEST_EVENT]
+        self.messages = [m for m, _ in kept]
+        self.due_s = [max(0.0, t - offset) for _, t in kept]
+        self.recorded_ids = sorted({recorded_test_id(m[1], m[3]) for m in self.messages})
+        self.pass_number = 1
+        self._payloads = [m[3] for m in self.messages]
         ns = g("namespace")
         self.pubs = {}
         for rel, msgtype, _, _ in self.messages:
             if rel not in self.pubs:
                 cls, qos = _REPLAYED[msgtype]
                 self.pubs[rel] = self.create_publisher(cls, topics.join_namespace(ns, rel.lstrip("/")), qos)
-        self.loop = bool(g("loop"))
-        self.exit_when_done = bool(g("exit_when_done"))
-        self.wait_for = int(g("wait_for_subscribers"))
-        self.deadline = time.monotonic() + float(g("wait_timeout"))
+        self.loop = g("loop")
+        self.exit_when_done = g("exit_when_done")
+        self.wait_for = g("wait_for_subscribers")
+        self.deadline = time.monotonic() + g("wait_timeout")
         self.position = 0
+        # (monotonic s, s of the recording) at which the replay clock was last anchored
         self.t_start: float | None = None
+        self._anchor = (0.0, 0.0)
         self.published = 0
         self.done = False
         self.finished = False
@@ -97,6 +174,32 @@ class PlayerNode(Node):
         return (matched and any(p.get_subscription_count() >= self.wait_for for p in blocks)
                 and all(p.get_subscription_count() >= self.wait_for for p in events))
 
+    def _on_parameters(self, changed: dict) -> None:
+        if "rate" in changed and self.t_start is not None:
+            # keep the position in the recording; go on at the new speed from here (from an
+            # unpaced replay: from the next message due)
+            here = (self._recording_s() if self.rate > 0 or self.position >= len(self.due_s)
+                    else self.due_s[self.position])
+            self._anchor = (time.monotonic(), here)
+        self.rate = changed.get("rate", self.rate)
+        self.loop = changed.get("loop", self.loop)
+
+    def _recording_s(self) -> float:
+        """Where the replay clock stands, in s of the recording."""
+        mono, rec = self._anchor
+        return rec + (time.monotonic() - mono) * self.rate
+
+    def _new_pass(self) -> None:
+        """Start over as a new test: every message under the test id <id>-loop<N>."""
+        self.pass_number += 1
+        suffix = f"-loop{self.pass_number}"
+        self._payloads = [retitled(m[1], m[3], recorded_test_id(m[1], m[3]) + suffix)
+                          for m in self.messages]
+        self.position = 0
+        self._anchor = (time.monotonic(), 0.0)
+        self.get_logger().info(f"pass {self.pass_number}: test "
+                               f"{', '.join(i + suffix for i in self.recorded_ids)}")
+
     def _tick(self) -> None:
         if self.finished:
             return
@@ -104,21 +207,22 @@ class PlayerNode(Node):
             if not self._ready() and time.monotonic() < self.deadline:
                 return
             self.t_start = time.monotonic()
-        elapsed_ns = (time.monotonic() - self.t_start) * 1e9
+            self._anchor = (self.t_start, 0.0)
+        now_s = self._recording_s()
         # as fast as possible: about ten block periods of 15 channels per tick, blocks or frames
         budget = self.BURST_BYTES
         while self.position < len(self.messages):
-            rel, _, stamp_ns, cdr = self.messages[self.position]
-            if self.rate > 0 and max(0, stamp_ns - self.t_first) / self.rate > elapsed_ns:
+            if self.rate > 0 and self.due_s[self.position] > now_s:
                 return
-            self.pubs[rel].publish(cdr)
+            cdr = self._payloads[self.position]
+            self.pubs[self.messages[self.position][0]].publish(cdr)
             self.position += 1
             self.published += 1
             budget -= len(cdr)
             if self.rate == 0 and budget <= 0:
                 return
         if self.loop:
-            self.position, self.t_start = 0, time.monotonic()
+            self._new_pass()
             return
         self.finished = True
         self.get_logger().info(f"replayed {self.published} messages")

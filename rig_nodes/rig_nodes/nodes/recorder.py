@@ -7,16 +7,16 @@ from __future__ import annotations
 import time
 
 from diagnostic_msgs.msg import DiagnosticArray
-from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.node import Node
 from rigtwin_interfaces.msg import ComparisonReport, CriteriaReport, SampleBlock, SampleFrame, TestEvent
 
 from msgs_py import interfaces, topics
 from msgs_py.assembly import StreamProgress
 from msgs_py.bags import BagWriter
-from msgs_py.catalogue import DROP_RIG_CHANNELS
+from msgs_py.catalogue import CATALOGUE, DROP_RIG_CHANNELS
 from msgs_py.cdr import decode_blocks
 from msgs_py.messages import event_name
+from msgs_py.ros.params import Param, declare_parameters, each_one_of, required
 from msgs_py.ros.runtime import DIAGNOSTICS_QOS, LATCHED_QOS, STREAM_QOS, GapReporter, run_node
 
 
@@ -25,23 +25,21 @@ class RecorderNode(Node):
     GIVE_UP_S = 10.0
     def __init__(self, **node_options) -> None:
         super().__init__("recorder", **node_options)
-        p = self.declare_parameter
-        p("output", "", ParameterDescriptor(description="bag folder to create (required)"))
-        p("overwrite", False, ParameterDescriptor(description="replace an existing bag"))
-        p("namespaces", [""], ParameterDescriptor(description="rig namespaces to record"))
-        p("channels", list(DROP_RIG_CHANNELS), ParameterDescriptor(description="channels to record"))
-        p("stop_after_final", False, ParameterDescriptor(
-            description="finalise the bag after the final criteria report"))
-        p("wait_for_comparison", False, ParameterDescriptor(
-            description="with stop_after_final: also wait for the final comparison report"))
-        p("expect_stages", [""], ParameterDescriptor(
-            description="with stop_after_final: stages (raw, filtered) that must reach END in "
-                        "either transport before the bag closes, even if their publisher is "
-                        "not discovered yet"))
-        g = lambda name: self.get_parameter(name).value  # noqa: E731
+        values = declare_parameters(self, [
+            Param("output", "", "bag folder to create (required)", required),
+            Param("overwrite", False, "replace an existing bag"),
+            Param("namespaces", [""], "rig namespaces to record"),
+            Param("channels", list(DROP_RIG_CHANNELS), "channels to record",
+                  each_one_of(CATALOGUE, "channel", empty_ok=False)),
+            Param("stop_after_final", False, "finalise the bag after the final criteria report"),
+            Param("wait_for_comparison", False, "with stop_after_final: also wait for the final "
+                  "comparison report"),
+            Param("expect_stages", [""], "with stop_after_final: stages (raw, filtered) that must "
+                  "reach END in either transport before the bag closes, even if their publisher "
+                  "is not discovered yet", each_one_of(topics.STAGES, "stage")),
+        ])
+        g = values.__getitem__
         output = g("output")
-        if not output:
-            raise ValueError("parameter output: the bag path is required")
         self.bag = BagWriter(output, overwrite=bool(g("overwrite")))
         self.gaps = GapReporter(self)
         self.stop_after_final = bool(g("stop_after_final"))
@@ -51,8 +49,8 @@ class RecorderNode(Node):
         self._closed = False
         self._finishing = False
         self._last_write = time.monotonic()
-        self.channels = list(g("channels"))
-        stages = [topics.check_stage(s, "parameter expect_stages") for s in g("expect_stages") if s]
+        self.channels = [c for c in g("channels") if c]
+        stages = [s for s in g("expect_stages") if s]
         # (namespace, stage) -> the progress of its streams, in either transport, to know when
         # a test is whole; the expected stages must deliver every recorded channel
         self.progress: dict[tuple[str, str], StreamProgress] = {}

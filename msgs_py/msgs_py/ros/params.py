@@ -1,0 +1,163 @@
+"""Declared, validated node parameters: one helper every rigtwin node uses.
+
+A node lists its parameters as :class:`Param` (name, default, description, a check, whether it
+may change at run time) and calls :func:`declare_parameters`. Then
+
+- at start, a value of the wrong type or one its check refuses raises ``ValueError`` with one
+  line naming the parameter (``run_node`` prints it and exits with code 2);
+- at run time (``ros2 param set``), parameters that are not ``dynamic`` are declared read-only
+  (rclpy refuses them), and a dynamic one is refused with the check's reason while the node
+  keeps running; an accepted change is handed to the node's ``on_change`` callback.
+
+The checks take their value sets from where those are defined (CFC classes, filter variants,
+stages, transports, the channel catalogue): see the ``one_of``, ``each_one_of`` helpers.
+"""
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
+from rclpy.exceptions import ParameterException
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+
+Check = Callable[[Any], None]  # raises ValueError(reason) for a value it refuses
+
+
+@dataclass(frozen=True)
+class Param:
+    name: str
+    default: Any
+    description: str
+    check: Check | None = None
+    dynamic: bool = False  # may change at run time (else declared read-only)
+
+
+_TYPE_NAMES = {bool: "boolean", int: "integer", float: "float", str: "string"}
+
+
+def _kind(value: Any) -> str:
+    if isinstance(value, list | tuple):
+        inner = sorted({_TYPE_NAMES.get(type(v), type(v).__name__) + "s" for v in value})
+        return f"a list of {' and '.join(inner) or 'nothing'}"
+    name = _TYPE_NAMES.get(type(value), type(value).__name__)
+    return f"{'an' if name[0] in 'aeiou' else 'a'} {name}"
+
+
+def _type_error(spec: Param, value: Any) -> str:
+    return f"parameter {spec.name}: expected {_kind(spec.default)}, got {value!r} ({_kind(value)})"
+
+
+def _validate(spec: Param, value: Any) -> tuple[Any, str | None]:
+    """(the value as the node uses it, the reason it is refused or None)."""
+    if isinstance(spec.default, float):
+        # a float parameter takes an integer too (`rate:=1`); rclpy's typing would refuse it
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            return value, _type_error(spec, value)
+        value = float(value)
+    if spec.check is None:
+        return value, None
+    try:
+        spec.check(value)
+    except ValueError as err:
+        return value, f"parameter {spec.name}: {err}"
+    return value, None
+
+
+def declare_parameters(node: Node, specs: Sequence[Param],
+                       on_change: Callable[[dict[str, Any]], None] | None = None) -> dict[str, Any]:
+    """Declare ``specs`` on ``node`` and return their start values by name (checked).
+
+    ``on_change(values)`` gets the dynamic parameters accepted by a later set, by name.
+    """
+    by_name = {s.name: s for s in specs}
+    values: dict[str, Any] = {}
+    for spec in specs:
+        descriptor = ParameterDescriptor(description=spec.description, read_only=not spec.dynamic,
+                                         dynamic_typing=isinstance(spec.default, float))
+        try:
+            value = node.declare_parameter(spec.name, spec.default, descriptor).value
+        except ParameterException:
+            # rclpy refused the override's type; name what was given (rclpy keeps the
+            # overrides of --ros-args / params files by name, and has no public getter)
+            given = getattr(node, "_parameter_overrides", {}).get(spec.name)
+            raise ValueError(_type_error(spec, given.value if given is not None else "?")) from None
+        value, reason = _validate(spec, value)
+        if reason is not None:
+            raise ValueError(reason)
+        values[spec.name] = value
+
+    def on_set(params: list[Parameter]) -> SetParametersResult:
+        for param in params:
+            spec = by_name.get(param.name)
+            if spec is None:
+                continue
+            _, reason = _validate(spec, param.value)
+            if reason is not None:
+                node.get_logger().warning(f"refused: {reason}")
+                return SetParametersResult(successful=False, reason=reason)
+        return SetParametersResult(successful=True)
+
+    def after_set(params: list[Parameter]) -> None:
+        changed = {p.name: _validate(by_name[p.name], p.value)[0] for p in params
+                   if p.name in by_name}
+        if changed:
+            node.get_logger().info("parameters changed: " + ", ".join(
+                f"{k}={v!r}" for k, v in changed.items()))
+            if on_change is not None:
+                on_change(changed)
+
+    node.add_on_set_parameters_callback(on_set)
+    node.add_post_set_parameters_callback(after_set)
+    return values
+
+
+# -- checks ----------------------------------------------------------------------------------
+
+def one_of(allowed: Iterable[Any]) -> Check:
+    allowed = tuple(allowed)
+
+    def check(value: Any) -> None:
+        if value not in allowed:
+            raise ValueError(f"{value!r} is not one of {', '.join(map(str, allowed))}")
+    return check
+
+
+def each_one_of(allowed: Iterable[Any], what: str = "entry", empty_ok: bool = True) -> Check:
+    """Every (non-empty) entry of a list in ``allowed``."""
+    allowed = tuple(allowed)
+
+    def check(values: Sequence[Any]) -> None:
+        entries = [v for v in values if v != ""]
+        unknown = [v for v in entries if v not in allowed]
+        if unknown:
+            raise ValueError(f"unknown {what} {', '.join(map(repr, unknown))} "
+                             f"(known: {', '.join(map(str, allowed))})")
+        if not empty_ok and not entries:
+            raise ValueError(f"at least one {what} is needed")
+    return check
+
+
+def in_range(low: float | None = None, high: float | None = None, *, low_open: bool = False) -> Check:
+    """low <= value <= high (low < value with ``low_open``); either bound may be None."""
+    def check(value: float) -> None:
+        if low is not None and (value <= low if low_open else value < low):
+            raise ValueError(f"{value!r} must be {'>' if low_open else '>='} {low}")
+        if high is not None and value > high:
+            raise ValueError(f"{value!r} must be <= {high}")
+    return check
+
+
+def positive(value: float) -> None:
+    in_range(0, low_open=True)(value)
+
+
+def non_negative(value: float) -> None:
+    in_range(0)(value)
+
+
+def required(value: str) -> None:
+    if not value:
+        raise ValueError("a value is required")
