@@ -67,3 +67,13 @@ def rigtwin(capsys):
         return CliResult(code, out, err)
 
     return run
+
+
+# The one short test the multi-process and real-client tests run: 0.1 s after first contact
+# (scenario overrides as the simulator's `overrides` parameter takes them).
+SHORT_TEST_OVERRIDES = ["record.duration_s=0.1"]
+
+
+@pytest.fixture(scope="session")
+def short_test() -> list[str]:
+    return list(SHORT_TEST_OVERRIDES)
