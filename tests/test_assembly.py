@@ -27,11 +27,12 @@ def test_gap_and_overlap_are_reported_and_end_needs_every_expected_channel():
     p.advance("a", 0, 5)
     gap = p.advance("a", 8, 5)
     assert (gap.expected_index, gap.received_index, gap.missing) == (5, 8, 3)
-    overlap = p.advance("a", 10, 5)  # repeats 10..12
-    assert overlap.missing == -3 and p.next_index["a"] == 15  # an overlap never moves it back
+    assert p.advance("a", 10, 5) is None  # repeats 10..12: replayed history, not a gap
+    assert p.next_index["a"] == 15 and p.duplicates == {"a": 3}  # it never moves back
     p.end(15)
     assert p.reached_end("a") and not p.complete and p.short_of_end() == ["b"]
-    assert p.lost_samples == 3
+    # 3 in the hole of a, and b, which never came, the whole test from its start (0) to END
+    assert p.lost_by_channel() == {"a": 3, "b": 15} and p.lost_samples == 18
 
 
 def test_without_expected_channels_the_arrived_ones_decide_and_nothing_is_not_complete():
@@ -48,9 +49,13 @@ def test_assembly_holds_gaps_at_the_last_value_and_keeps_what_came_first():
     s = StreamAssembly(["a"])
     assert s.add(_block("a", 0, [1, 2, 3])) is None
     assert s.add(_block("a", 5, [6, 7])).missing == 2
-    assert s.add(_block("a", 6, [70, 8])).missing == -1
+    assert s.add(_block("a", 6, [70, 8])) is None  # 6 again is dropped, 8 is new
     chset = s.overlapping()
     np.testing.assert_array_equal(chset.channels["a"], [1, 2, 3, 3, 3, 6, 7, 8])
+    assert s.add(_block("a", 3, [4, 5])) is None  # the hole's samples arrive late: repaired
+    np.testing.assert_array_equal(s.overlapping().channels["a"], [1, 2, 3, 4, 5, 6, 7, 8])
+    s.end(8)
+    assert s.complete and s.status().repaired and s.status().repaired_samples == 2
     assert chset.t0 == 0.0 and chset.fs == 100.0
 
 
@@ -67,3 +72,40 @@ def test_overlapping_cuts_to_the_common_range_and_refuses_mixed_rates():
     s.add(Block("c", "N", 50.0, 0, np.zeros(3)))
     with pytest.raises(ValueError, match="different sample rates"):
         s.overlapping()
+
+
+def test_samples_missing_at_the_end_are_lost_and_the_test_is_not_complete():
+    """A stream that stops before END (a killed upstream node) lost the rest of the test."""
+    p = StreamProgress(["a", "b"])
+    for first in range(0, 100, 10):
+        p.advance("a", first, 10)
+    for first in range(0, 40, 10):
+        p.advance("b", first, 10)
+    p.end(100)
+    status = p.status()
+    assert not p.ended and not status.complete and not status.ended
+    assert status.lost == {"a": 0, "b": 60} and status.lost_samples == 60
+    assert status.as_dict()["lost_by_channel"] == {"b": 60}
+
+
+def test_a_stream_starting_late_lost_its_first_samples():
+    p = StreamProgress(["a", "b"])
+    p.advance("a", -50, 150)
+    p.advance("b", 0, 100)  # a started at -50: b lost 50 at its start
+    p.end(100)
+    assert p.lost_by_channel() == {"a": 0, "b": 50} and not p.complete
+    p.start(-60)  # known from outside the data: both lost 10 more
+    assert p.lost_by_channel() == {"a": 10, "b": 60}
+
+
+def test_replayed_history_is_dropped_and_counted_not_reported():
+    """A restarted filter publishes the test again from its start: consumers keep one copy."""
+    s = StreamAssembly(["a"])
+    for first in range(0, 50, 10):
+        s.add(_block("a", first, np.arange(first, first + 10)))
+    for first in range(0, 100, 10):  # the replay, then new samples
+        assert s.add(_block("a", first, np.arange(first, first + 10))) is None
+    s.end(100)
+    status = s.status(stalls=1)
+    assert status.complete and status.duplicate_samples == 50 and status.repaired
+    np.testing.assert_array_equal(s.overlapping().channels["a"], np.arange(100.0))
