@@ -75,12 +75,16 @@ def test_a_gap_is_reported_on_diagnostics(rclpy_context, tmp_path, transport, co
     # the recorder records the frame whole: floor_az misses the same samples; the evaluator
     # does not take floor_az
     expected = 2 if (consumer, transport) == ("recorder", "frames") else 1
-    spin_until(ctx, [node, probe], lambda: len(seen) >= expected, 10)
+    gap_reports = lambda: [m for m in seen if m.status[0].message.startswith("gap")]  # noqa: E731
+    spin_until(ctx, [node, probe], lambda: len(gap_reports()) >= expected, 10)
     spin_until(ctx, [node, probe], lambda: False, 0.3)  # nothing more comes
     if consumer == "recorder":
         node.close()
     for each in (node, probe):
         each.destroy_node()
+    if consumer == "evaluator":  # and the stream that stopped mid-test was reported stale
+        assert any(m.status[0].message == "stale input on filtered samples" for m in seen)
+    seen = gap_reports()
     assert len(seen) == expected
     assert {m.status[0].name for m in seen} == {f"/{consumer}"}
     gaps = {kv.value: {kv.key: kv.value for kv in m.status[0].values}

@@ -81,7 +81,8 @@ def test_criteria_json(sim_csv, capsys):
     assert code == 0
     payload = json.loads(out)
     crit = {c["name"]: c for c in payload["criteria"]}
-    assert set(crit["dri"]) == {"name", "value", "unit", "limit", "pass", "time_s"}
+    assert set(crit["dri"]) == {"name", "value", "unit", "limit", "pass", "time_s", "verdict"}
+    assert payload["complete"] is True and payload["verdict"] in ("pass", "fail")
     assert crit["lumbar_compression_peak"]["unit"] == "N"
     assert crit["lumbar_compression_peak"]["limit"] == 6672.0
     assert crit["dri"]["limit"] == 18.0

@@ -336,8 +336,23 @@ def test_evaluate_head_resultant_and_custom_limits():
     assert res["seat_bottomed_out"].value == 0.0 and res["seat_bottomed_out"].passed
     assert res["seat_stroke_max"].passed  # 0.050 < 0.060 - 0.005
     assert evaluate({}, FS) == []
-    short = {c.name for c in evaluate({"chest_az": np.full(37, G0)}, FS)}
-    assert short == {"chest_az_peak"}  # the 3 ms clip needs 38 samples
+    short = {c.name: c for c in evaluate({"chest_az": np.full(37, G0)}, FS)}
+    # the 3 ms clip needs 38 samples: below it no criterion is judged, none passes
+    assert set(short) == {"chest_az_peak", "chest_az_3ms"}
+    assert {c.verdict for c in short.values()} == {"not evaluable"}
+    assert all(c.passed is None for c in short.values())
+
+
+def test_a_two_sample_record_passes_no_criterion():
+    """160 µs of data (a 2-row CSV) once passed every criterion."""
+    ch = {name: np.zeros(2) for name in ("lumbar_fz", "seat_pan_az", "chest_az", "head_az",
+                                         "seat_stroke", "subfloor_stroke_front")}
+    res = evaluate(ch, FS)
+    assert res and {c.verdict for c in res} == {"not evaluable"}
+    assert "needs 15 ms of data" in next(c.note for c in res if c.name == "hic15")
+    # 449 samples span 35.9 ms: the HIC15 window fits, the HIC36 one does not
+    verdicts = {c.name: c.verdict for c in evaluate({"head_az": np.zeros(449)}, FS)}
+    assert verdicts == {"hic15": "pass", "hic36": "not evaluable"}
 
 
 def test_drop_limits_validation():

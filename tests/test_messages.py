@@ -20,15 +20,18 @@ def bag_make(typename: str, **fields):
 
 
 CRITERIA = [{"name": "lumbar_compression_peak", "value": 6778.5, "unit": "N", "limit": 6672.0,
-             "pass": False, "time_s": 0.0412},
+             "pass": False, "time_s": 0.0412, "verdict": "fail"},
             {"name": "seat_stroke_max", "value": 0.055, "unit": "m", "limit": None, "pass": None,
-             "time_s": None}]
+             "time_s": None, "verdict": ""}]
+INCOMPLETE = messages.Completeness(False, "incomplete", {"lumbar_fz": 1250, "chest_az": 0}, 3, 0,
+                                  ["1250 samples lost: lumbar_fz 1250"])
 CASES = {
     "event": (interfaces.TEST_EVENT,
               lambda make: messages.test_event(make, "end", 123_456_789_012, "t-1", "drop-3m05",
                                                0.25, 12500.0)),
     "criteria": (interfaces.CRITERIA_REPORT,
-                 lambda make: messages.criteria_report(make, CRITERIA, 5, "t-1", True, 0.3)),
+                 lambda make: messages.criteria_report(make, CRITERIA, 5, "t-1", True, 0.3,
+                                                     INCOMPLETE)),
     "comparison": (interfaces.COMPARISON_REPORT,
                    lambda make: messages.comparison_report(
                        make, [{"channel_id": "lumbar_fz", "iso_r": 0.91, "iso_grade": "good",
@@ -82,3 +85,12 @@ def test_fields_read_back():
 def test_unknown_score_field_is_refused():
     with pytest.raises(ValueError, match="no field"):
         messages.channel_score(live, {"channel_id": "x", "iso_rr": 1.0})
+
+
+def test_completeness_reads_back_and_an_old_report_states_none():
+    report = CASES["criteria"][1](live)
+    done = messages.completeness_of(report)
+    assert done == messages.Completeness(False, "incomplete", {"lumbar_fz": 1250}, 3, 0,
+                                         ["1250 samples lost: lumbar_fz 1250"])
+    old = type("OldReport", (), {"criteria": []})()  # a report of a bag written before
+    assert messages.completeness_of(old) is None

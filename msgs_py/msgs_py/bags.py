@@ -8,6 +8,7 @@ from __future__ import annotations
 import contextlib
 import os
 import shutil
+import struct
 import tempfile
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -15,35 +16,81 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import yaml
 from rosbags.highlevel import AnyReader
 from rosbags.rosbag2 import StoragePlugin, Writer
+from rosbags.rosbag2.storage_mcap import McapWriter
 
 from msgs_py import interfaces, messages, topics
-from msgs_py.assembly import Gap, StreamAssembly
+from msgs_py.assembly import Gap, StreamAssembly, StreamStatus
 from msgs_py.cdr import decode_blocks
 from msgs_py.channelset import ChannelSet
+
+# metadata.yaml custom_data keys the recorder sets when a bag closes without its test's END
+COMPLETE_KEY = "rigtwin.complete"
+INCOMPLETE_REASON_KEY = "rigtwin.incomplete_reason"
 
 
 class BagError(ValueError):
     """A bag that cannot be read or written as asked (one-line message)."""
 
 
-class BagWriter:
-    """Writes a bag into a temporary folder beside ``path``; ``close()`` renames it into place.
+class _ChunkedMcapWriter(McapWriter):
+    """rosbags' MCAP storage with small chunks that reach the disk as they close.
 
-    Nothing appears at ``path`` until the bag is complete; ``abort()`` leaves no trace.
+    A chunk closes at ``CHUNK_BYTES`` or when :meth:`sync` is called (the recorder does every
+    100 ms); each closed chunk is flushed to the operating system at once (it survives a
+    killed process) and :meth:`sync` also fsyncs the file (it survives a power cut up to
+    the last sync). Schemas and channels travel inside the chunks, so every closed chunk can
+    be read back (``rigtwin bag recover``) without the summary a crash never wrote.
     """
 
-    def __init__(self, path: str | os.PathLike, overwrite: bool = False) -> None:
+    CHUNK_BYTES = 64 * 1024
+
+    def write(self, connection, timestamp: int, data: bytes | memoryview) -> None:
+        super().write(connection, timestamp, data)
+        if self.chunk.bio.tell() > self.CHUNK_BYTES:
+            self.close_chunk()
+            self.bio.flush()
+
+    def sync(self) -> None:
+        if self.chunk.msgs:
+            self.close_chunk()
+        self.bio.flush()
+        os.fsync(self.bio.fileno())
+
+
+class _LiveWriter(Writer):
+    STORAGE_PLUGINS = {**Writer.STORAGE_PLUGINS, StoragePlugin.MCAP: _ChunkedMcapWriter}
+
+
+class BagWriter:
+    """Writes a bag (rosbag2, MCAP storage, metadata version 9).
+
+    By default into a temporary folder beside ``path``; ``close()`` renames it into place, so
+    nothing appears at ``path`` until the bag is complete and ``abort()`` leaves no trace.
+    ``live=True`` (a recorder) writes under the final name as it goes, in chunks of at most
+    64 KiB that reach the disk as they close (:meth:`sync` closes one early and fsyncs):
+    after a crash everything up to the last closed chunk is kept for :func:`recover_bag`.
+    """
+
+    def __init__(self, path: str | os.PathLike, overwrite: bool = False, live: bool = False) -> None:
         self.path = Path(path)
         if self.path.exists() and not overwrite:
             raise BagError(f"refusing to overwrite existing {self.path}")
         self.path.parent.mkdir(parents=True, exist_ok=True)
-        self._tmp_root = Path(tempfile.mkdtemp(prefix=f".{self.path.name}.", dir=self.path.parent))
         self._overwrite = overwrite
+        self.live = live
         self.store = interfaces.typestore()
-        self._writer = Writer(self._tmp_root / self.path.name, version=9,
-                              storage_plugin=StoragePlugin.MCAP)
+        if live:
+            if self.path.exists():
+                shutil.rmtree(self.path)
+            self._tmp_root = None
+            self._writer = _LiveWriter(self.path, version=9, storage_plugin=StoragePlugin.MCAP)
+        else:
+            self._tmp_root = Path(tempfile.mkdtemp(prefix=f".{self.path.name}.", dir=self.path.parent))
+            self._writer = Writer(self._tmp_root / self.path.name, version=9,
+                                  storage_plugin=StoragePlugin.MCAP)
         self._writer.open()
         self._connections: dict[str, Any] = {}
         self.messages = 0
@@ -60,6 +107,12 @@ class BagWriter:
         self._writer.write(self.connection(topic, msgtype), stamp_ns, cdr)
         self.messages += 1
 
+    def sync(self) -> None:
+        """A live bag: close the pending chunk and fsync the file (no-op otherwise)."""
+        storage = self._writer.storage
+        if self.live and isinstance(storage, _ChunkedMcapWriter):
+            storage.sync()
+
     def set_custom_data(self, key: str, value: str) -> None:
         """A key of metadata.yaml's custom_data (e.g. provenance of an imported file)."""
         self._writer.set_custom_data(key, value)
@@ -73,6 +126,8 @@ class BagWriter:
 
     def close(self) -> Path:
         self._writer.close()
+        if self._tmp_root is None:
+            return self.path
         if self.path.exists() and self._overwrite:
             shutil.rmtree(self.path)
         os.replace(self._tmp_root / self.path.name, self.path)
@@ -83,7 +138,7 @@ class BagWriter:
         # the bag is being thrown away; its close state no longer matters
         with contextlib.suppress(Exception):
             self._writer.close()
-        shutil.rmtree(self._tmp_root, ignore_errors=True)
+        shutil.rmtree(self._tmp_root or self.path, ignore_errors=True)
 
     def __enter__(self) -> BagWriter:
         return self
@@ -93,6 +148,117 @@ class BagWriter:
             self.close()
         else:
             self.abort()
+
+
+# -- recovering a bag whose writer was killed -------------------------------------------------
+
+RECOVERED_KEY = "rigtwin.recovered"
+
+
+@dataclass
+class Recovered:
+    path: Path  # the bag folder, now readable
+    messages: int  # messages kept
+    truncated_bytes: int  # bytes past the last whole record (a chunk being written at the crash)
+    duration_s: float  # log time from the first to the last message kept
+    kept_original: Path | None  # the damaged file, moved aside
+
+
+def recover_bag(path: str | os.PathLike) -> Recovered:
+    """Rebuild a bag whose writer died (no summary, no metadata.yaml): every message of every
+    whole chunk is read with the ``mcap`` library's stream reader (CRCs checked), written
+    again with its writer (schemas, channels, chunk indexes, statistics, summary) and
+    metadata.yaml is written for rosbag2 readers. The damaged file is kept beside it as
+    ``<name>.mcap.damaged``."""
+    from mcap.exceptions import McapError
+    from mcap.records import Channel, Message, Schema
+    from mcap.stream_reader import StreamReader
+    from mcap.writer import CompressionType
+    from mcap.writer import Writer as McapLibWriter
+
+    path = Path(path)
+    if not path.exists():
+        raise BagError(f"bag not found: {path}")
+    folder = path if path.is_dir() else path.parent
+    files = sorted(folder.glob("*.mcap")) if path.is_dir() else [path]
+    if not files:
+        raise BagError(f"{path}: no .mcap file to recover")
+    src = files[0]
+    schemas: dict[int, Schema] = {}
+    channels: dict[int, Channel] = {}
+    kept: list[Message] = []
+    good_bytes = 0
+    with open(src, "rb") as f:
+        size = os.fstat(f.fileno()).st_size
+        reader = StreamReader(f, skip_magic=False, emit_chunks=False, validate_crcs=True)
+        try:
+            for record in reader.records:
+                if isinstance(record, Schema):
+                    schemas[record.id] = record
+                elif isinstance(record, Channel):
+                    channels[record.id] = record
+                elif isinstance(record, Message):
+                    kept.append(record)
+                good_bytes = f.tell()
+        except (McapError, EOFError, ValueError, struct.error, OSError):
+            pass  # the first record that is not whole: what the crash cut off
+    kept = [m for m in kept if m.channel_id in channels and channels[m.channel_id].schema_id in schemas]
+    if not channels:
+        raise BagError(f"{src}: nothing recoverable (no whole chunk was written)")
+    tmp = src.with_name(f".{src.name}.recovering")
+    counts: dict[int, int] = {}
+    with open(tmp, "wb") as out:
+        writer = McapLibWriter(out, compression=CompressionType.NONE)
+        writer.start(profile="ros2", library="rigtwin bag recover")
+        schema_ids = {sid: writer.register_schema(s.name, s.encoding, s.data) for sid, s in schemas.items()}
+        channel_ids = {cid: writer.register_channel(c.topic, c.message_encoding, schema_ids[c.schema_id],
+                                                    c.metadata)
+                       for cid, c in channels.items() if c.schema_id in schema_ids}
+        for m in kept:
+            writer.add_message(channel_ids[m.channel_id], m.log_time, m.data, m.publish_time, m.sequence)
+            counts[m.channel_id] = counts.get(m.channel_id, 0) + 1
+        writer.finish()
+        out.flush()
+        os.fsync(out.fileno())
+    damaged = src.with_name(src.name + ".damaged")
+    os.replace(src, damaged)
+    os.replace(tmp, src)
+    start = min((m.log_time for m in kept), default=0)
+    stop = max((m.log_time for m in kept), default=0)
+    meta_path = folder / "metadata.yaml"
+    custom = _read_custom(meta_path)
+    custom.update({RECOVERED_KEY: "true",
+                   INCOMPLETE_REASON_KEY: custom.get(INCOMPLETE_REASON_KEY)
+                   or f"recovered after its recorder died: {len(kept)} messages of whole chunks kept"})
+    info = {"version": 9, "storage_identifier": "mcap", "relative_file_paths": [src.name],
+            "duration": {"nanoseconds": stop - start},
+            "starting_time": {"nanoseconds_since_epoch": start},
+            "message_count": len(kept),
+            "topics_with_message_count": [
+                {"topic_metadata": {"name": c.topic, "type": schemas[c.schema_id].name,
+                                    "serialization_format": c.message_encoding,
+                                    "offered_qos_profiles": c.metadata.get("offered_qos_profiles", ""),
+                                    "type_description_hash": ""},
+                 "message_count": counts.get(cid, 0)}
+                for cid, c in channels.items() if c.schema_id in schemas],
+            "compression_format": "", "compression_mode": "",
+            "files": [{"path": src.name, "starting_time": {"nanoseconds_since_epoch": start},
+                       "duration": {"nanoseconds": stop - start}, "message_count": len(kept)}],
+            "custom_data": custom, "ros_distro": "rosbags"}
+    tmp_meta = meta_path.with_name(".metadata.yaml.tmp")
+    tmp_meta.write_text(yaml.safe_dump({"rosbag2_bagfile_information": info}, sort_keys=False))
+    os.replace(tmp_meta, meta_path)
+    return Recovered(folder, len(kept), size - good_bytes, (stop - start) / 1e9, damaged)
+
+
+def _read_custom(meta_path: Path) -> dict[str, str]:
+    if not meta_path.is_file():
+        return {}
+    try:
+        info = yaml.safe_load(meta_path.read_text()) or {}
+    except yaml.YAMLError:
+        return {}
+    return dict((info.get("rosbag2_bagfile_information") or {}).get("custom_data") or {})
 
 
 # -- reading ------------------------------------------------------------------------------------
@@ -108,9 +274,34 @@ class BagContents:
     scenario: str = ""
     criteria: list[dict] = field(default_factory=list)
     criteria_final: bool = False
+    criteria_completeness: messages.Completeness | None = None  # as the final report states it
     gaps: list[Gap] = field(default_factory=list)
     topics: dict[str, int] = field(default_factory=dict)
     custom: dict[str, str] = field(default_factory=dict)
+    status: dict[str, StreamStatus] = field(default_factory=dict)  # per stage present
+
+    @property
+    def complete(self) -> bool:
+        """Every stage reached the test's END with no sample missing (a bag with no test
+        events at all, e.g. an imported file, is judged by its streams alone), and the
+        recorder did not mark the bag incomplete."""
+        return (bool(self.status) and all(s.complete for s in self.status.values())
+                and self.custom.get(COMPLETE_KEY, "true") != "false")
+
+    def problems(self) -> list[str]:
+        """Why the bag is incomplete, in words (empty when it is complete)."""
+        out = []
+        if self.custom.get(COMPLETE_KEY) == "false":
+            out.append(self.custom.get(INCOMPLETE_REASON_KEY) or "marked incomplete by its recorder")
+        if self.events and "end" not in self.events:
+            out.append("no END event")
+        for stage, st in self.status.items():
+            if st.lost_samples:
+                out.append(f"{stage}: {st.lost_samples} samples missing (" + ", ".join(
+                    f"{c} {n}" for c, n in st.lost.items() if n) + ")")
+        if not self.status:
+            out.append("no sample blocks")
+        return out
 
     def channels(self, prefer: str = "raw") -> ChannelSet:
         other = "filtered" if prefer == "raw" else "raw"
@@ -142,6 +333,7 @@ def read_bag(path: str | os.PathLike, namespace: str = "") -> BagContents:
     path = Path(path)
     stages = {"raw": StreamAssembly(), "filtered": StreamAssembly()}
     out = BagContents()
+    end_index = None
     prefix = "/" + namespace.strip("/") if namespace.strip("/") else ""
     with open_bag(path) as reader:
         for sub in reader.readers:  # a bag folder's metadata.yaml custom_data, if any
@@ -162,12 +354,27 @@ def read_bag(path: str | os.PathLike, namespace: str = "") -> BagContents:
             if conn.msgtype == interfaces.TEST_EVENT:
                 out.events[messages.event_name(msg)] = float(msg.test_time)
                 out.test_id, out.scenario = msg.test_id, msg.scenario
+                if messages.event_name(msg) == "end":
+                    end_index = int(msg.sample_index)
             elif conn.msgtype == interfaces.CRITERIA_REPORT and (msg.final or not out.criteria_final):
                 out.criteria = [messages.criterion_from_message(c) for c in msg.criteria]
                 out.criteria_final = bool(msg.final)
+                out.criteria_completeness = messages.completeness_of(msg)
                 out.test_id = out.test_id or msg.test_id
     out.raw = _to_channelset(stages["raw"], path)
     out.filtered = _to_channelset(stages["filtered"], path)
+    # every stage must carry every channel the bag has, over the whole test
+    channels = sorted({c for stage in stages.values() for c in stage.next_index})
+    stop = max((i for stage in stages.values() for i in stage.next_index.values()), default=None)
+    for name, stage in stages.items():
+        if not stage.next_index:
+            continue
+        stage.channels = tuple(channels)
+        if end_index is not None:
+            stage.end(end_index)
+        elif not out.events and stop is not None:
+            stage.end(stop)  # no test events (an imported file): the streams' own end
+        out.status[name] = stage.status()
     return out
 
 

@@ -8,11 +8,13 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
 from msgs_py import interfaces
+from msgs_py.assembly import StreamStatus
 from msgs_py.blocks import EVENT_NAMES, Block
 
 Make = Callable[..., Any]
@@ -52,20 +54,67 @@ def test_event(make: Make, event: str, stamp_ns: int, test_id: str, scenario: st
                 sample_rate=float(sample_rate))
 
 
+def _verdict(c: Mapping[str, Any]) -> str:
+    if "verdict" in c:
+        return str(c["verdict"])
+    return "" if c["pass"] is None else ("pass" if c["pass"] else "fail")
+
+
 def criterion(make: Make, c: Mapping[str, Any]):
-    """A Criterion from the command line's JSON dict (name, value, unit, limit, pass, time_s)."""
-    return make(CRITERION, name=c["name"], value=float(c["value"]), unit=c["unit"],
+    """A Criterion from the command line's JSON dict (name, value, unit, limit, pass, time_s,
+    verdict); ``passed`` is true only for a pass (or, without a limit, a judged value)."""
+    verdict = _verdict(c)
+    return make(CRITERION, name=c["name"],
+                value=float(c["value"]) if c["value"] is not None else math.nan, unit=c["unit"],
                 has_limit=c["limit"] is not None,
                 limit=float(c["limit"]) if c["limit"] is not None else 0.0,
-                passed=bool(c["pass"]) if c["pass"] is not None else True,
+                passed=verdict in ("pass", ""), verdict=verdict,
                 time_of_peak=float(c["time_s"]) if c["time_s"] is not None else math.nan)
 
 
+@dataclass(frozen=True)
+class Completeness:
+    """What a report says of its data (msgs_py.assembly.StreamStatus, in message form)."""
+
+    complete: bool = False
+    verdict: str = "running"
+    lost: Mapping[str, int] = field(default_factory=dict)  # channel -> samples missing
+    duplicate_samples: int = 0
+    repaired_samples: int = 0
+    notes: Sequence[str] = ()
+
+    @classmethod
+    def of(cls, status: StreamStatus, verdict: str) -> Completeness:
+        return cls(status.complete, verdict, status.lost, status.duplicate_samples,
+                   status.repaired_samples, status.notes())
+
+    def fields(self) -> dict[str, Any]:
+        lost = {c: int(n) for c, n in self.lost.items() if n}
+        return {"complete": bool(self.complete), "verdict": self.verdict,
+                "lost_channels": list(lost), "lost_samples": np.asarray(list(lost.values()), dtype=np.int64),
+                "notes": list(self.notes)}
+
+
 def criteria_report(make: Make, criteria: Sequence[Mapping[str, Any]], stamp_ns: int,
-                    test_id: str, final: bool, evaluated_until: float):
+                    test_id: str, final: bool, evaluated_until: float,
+                    completeness: Completeness | None = None):
+    done = completeness or Completeness()
     return make(interfaces.CRITERIA_REPORT, header=header(make, stamp_ns), test_id=test_id,
                 final=bool(final), evaluated_until=float(evaluated_until),
-                criteria=[criterion(make, c) for c in criteria])
+                criteria=[criterion(make, c) for c in criteria], **done.fields(),
+                duplicate_samples=int(done.duplicate_samples),
+                repaired_samples=int(done.repaired_samples))
+
+
+def completeness_of(msg: Any) -> Completeness | None:
+    """The completeness a report message states; None for a report written before reports
+    stated it (an old bag)."""
+    if not hasattr(msg, "complete"):
+        return None
+    return Completeness(bool(msg.complete), msg.verdict,
+                        dict(zip(msg.lost_channels, (int(n) for n in msg.lost_samples), strict=True)),
+                        int(getattr(msg, "duplicate_samples", 0)),
+                        int(getattr(msg, "repaired_samples", 0)), list(msg.notes))
 
 
 def event_name(msg: Any) -> str:
@@ -74,11 +123,16 @@ def event_name(msg: Any) -> str:
 
 
 def criterion_from_message(c: Any) -> dict:
-    """A Criterion message (live or rosbags) back as the command line's JSON dict."""
-    return {"name": c.name, "value": float(c.value), "unit": c.unit,
+    """A Criterion message (live or rosbags, also one written before criteria had a verdict)
+    back as the command line's JSON dict."""
+    verdict = getattr(c, "verdict", None)
+    if verdict is None:  # an old bag: passed was the whole verdict
+        verdict = ("pass" if c.passed else "fail") if c.has_limit else ""
+    return {"name": c.name, "value": None if np.isnan(c.value) else float(c.value), "unit": c.unit,
             "limit": float(c.limit) if c.has_limit else None,
-            "pass": bool(c.passed) if c.has_limit else None,
-            "time_s": None if np.isnan(c.time_of_peak) else float(c.time_of_peak)}
+            "pass": (verdict == "pass") if verdict in ("pass", "fail") else None,
+            "time_s": None if np.isnan(c.time_of_peak) else float(c.time_of_peak),
+            "verdict": verdict}
 
 
 def channel_score(make: Make, fields: Mapping[str, Any]):
@@ -92,8 +146,10 @@ def channel_score(make: Make, fields: Mapping[str, Any]):
 
 
 def comparison_report(make: Make, scores: Sequence[Mapping[str, Any]], stamp_ns: int,
-                      test_id: str, reference_id: str, final: bool, evaluated_until: float):
+                      test_id: str, reference_id: str, final: bool, evaluated_until: float,
+                      completeness: Completeness | None = None):
+    done = completeness or Completeness()
     return make(interfaces.COMPARISON_REPORT, header=header(make, stamp_ns), test_id=test_id,
                 reference_id=reference_id, final=bool(final),
                 evaluated_until=float(evaluated_until),
-                channels=[channel_score(make, s) for s in scores])
+                channels=[channel_score(make, s) for s in scores], **done.fields())

@@ -20,5 +20,6 @@ def live(typename: str, **fields: Any):
     for key, value in fields.items():
         if isinstance(value, np.ndarray):
             # a buffer copy; assigning a numpy array element by element would be ~100x slower
-            fields[key] = array.array("d", np.ascontiguousarray(value, dtype=np.float64).tobytes())
+            code, dtype = ("q", np.int64) if value.dtype.kind in "iu" else ("d", np.float64)
+            fields[key] = array.array(code, np.ascontiguousarray(value, dtype=dtype).tobytes())
     return _message_class(typename)(**fields)

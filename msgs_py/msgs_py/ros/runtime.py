@@ -13,7 +13,7 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from msgs_py import topics
-from msgs_py.assembly import Gap
+from msgs_py.assembly import Gap, StreamStatus
 
 # Deep enough that an unpaced run (about 100 blocks per channel-topic per simulated second)
 # loses nothing: the consumers count first-sample indices and report any gap anyway.
@@ -47,13 +47,35 @@ class GapReporter:
             "channel_id": gap.channel_id, "expected_index": str(gap.expected_index),
             "received_index": str(gap.received_index), "missing_samples": str(gap.missing)})
 
+    def report_stale(self, what: str, silent_s: float, waiting: list[str]) -> None:
+        """The input stopped mid-test (e.g. a killed upstream node)."""
+        self._node.get_logger().warning(f"stale input on {what}: nothing for {silent_s * 1e3:.0f} ms")
+        self.publish(DiagnosticStatus.WARN, f"stale input on {what}", {
+            "silent_ms": f"{silent_s * 1e3:.1f}", "channels_short_of_end": " ".join(waiting)})
+
+    def report_resumed(self, what: str) -> None:
+        self.publish(DiagnosticStatus.OK, f"input resumed on {what}", {})
+
+    def report_status(self, what: str, status: StreamStatus) -> None:
+        """Where a finished (or abandoned) test's streams stand: ERROR when samples are lost."""
+        values = {"complete": str(status.complete).lower(), "lost_samples": str(status.lost_samples),
+                  "duplicate_samples": str(status.duplicate_samples),
+                  "repaired_samples": str(status.repaired_samples), "stalls": str(status.stalls)}
+        values.update({f"lost/{c}": str(n) for c, n in status.lost.items() if n})
+        if status.complete:
+            self.publish(DiagnosticStatus.OK, f"{what} complete", values)
+            return
+        self._node.get_logger().error(f"{what} incomplete: {'; '.join(status.notes())}")
+        self.publish(DiagnosticStatus.ERROR, f"{what} incomplete", values)
+
     def publish(self, level: bytes, message: str, values: dict[str, str]) -> None:
         status = DiagnosticStatus(level=level, name=self._node.get_fully_qualified_name(),
                                   message=message, hardware_id="rigtwin",
                                   values=[KeyValue(key=k, value=v) for k, v in values.items()])
         array = DiagnosticArray(status=[status])
         array.header.stamp = self._node.get_clock().now().to_msg()
-        self._pub.publish(array)
+        if self._node.context.ok():  # after SIGINT only the log is left to say it
+            self._pub.publish(array)
 
 
 def stop_soon(node: Node, delay_s: float = 0.2, ack_timeout_s: float = 10.0,

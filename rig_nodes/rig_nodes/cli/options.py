@@ -20,3 +20,21 @@ def read_csv(path: Path) -> ChannelSet:
     from rig_nodes.core.io.csv_io import read_channel_csv
 
     return read_channel_csv(path, known_channels=CATALOGUE)
+
+
+EXIT_INCOMPLETE = 3  # the data judged are incomplete (no END, short streams, gaps)
+
+
+def add_incomplete_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--allow-incomplete", action="store_true",
+                   help=f"exit 0 even when the data are incomplete (otherwise exit {EXIT_INCOMPLETE})")
+
+
+def incomplete_exit(problems: dict[str, list[str]], allow: bool) -> int:
+    """One stderr line per incomplete input; the exit code a verb returns for them."""
+    import sys
+
+    for label, why in problems.items():
+        if why:
+            print(f"rigtwin: incomplete: {label}: {'; '.join(why)}", file=sys.stderr)
+    return EXIT_INCOMPLETE if any(problems.values()) and not allow else 0

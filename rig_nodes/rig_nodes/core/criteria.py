@@ -8,6 +8,7 @@ from the first sample unless a ``t0`` is given.
 """
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
 from dataclasses import dataclass
@@ -29,7 +30,8 @@ class CriteriaInputError(ValueError):
 
 @dataclass(frozen=True)
 class Criterion:
-    """One evaluated criterion; ``limit``/``passed`` are None when it has no limit."""
+    """One evaluated criterion; ``limit``/``passed`` are None when it has no limit, ``passed``
+    also when the record is too short for it (``evaluable`` False: "not evaluable")."""
 
     name: str
     value: float
@@ -38,6 +40,19 @@ class Criterion:
     passed: bool | None
     time_s: float | None
     note: str = ""
+    evaluable: bool = True
+
+    @property
+    def verdict(self) -> str:
+        """pass, fail, not evaluable, or "" without a limit."""
+        if not self.evaluable:
+            return NOT_EVALUABLE
+        if self.limit is None:
+            return ""
+        return "pass" if self.passed else "fail"
+
+
+NOT_EVALUABLE = "not evaluable"
 
 
 @dataclass(frozen=True)
@@ -344,6 +359,9 @@ def evaluate(channels: dict[str, np.ndarray], fs: float, t0: float = 0.0,
             clip = clip_3ms(chest_g, fs, lim.clip_duration_s, lim.clip_mode)
             out.append(_upper("chest_az_3ms", clip, "g", lim.chest_3ms_g, None,
                               f"{lim.clip_mode} {lim.clip_duration_s * 1e3:g} ms clip"))
+        else:
+            out.append(Criterion("chest_az_3ms", math.nan, "g", lim.chest_3ms_g, None, None,
+                                 f"{lim.clip_mode} {lim.clip_duration_s * 1e3:g} ms clip"))
 
     head_axes = ("head_ax", "head_ay", "head_az")
     if all(k in channels for k in head_axes):
@@ -379,4 +397,23 @@ def evaluate(channels: dict[str, np.ndarray], fs: float, t0: float = 0.0,
         worst = max(subfloor, key=lambda k: strokes[k].max())
         out.append(_stroke("subfloor_stroke_max", strokes[worst], fs, t0, lim.subfloor_stroke_m,
                            lim.bottoming_tolerance_m, f"from {worst}; pass if not bottomed out"))
-    return out
+    n = max((np.asarray(v).size for v in channels.values()), default=0)
+    return [_judged(c, n / fs, minimum_duration(c.name, lim)) for c in out]
+
+
+def minimum_duration(name: str, limits: DropLimits | None = None) -> float:
+    """Seconds of data a criterion needs before it can be judged: the HIC window, one DRI
+    period (2π/ω, the model's response to a pulse is not over before it) and, for every other
+    criterion, the 3 ms clip (a peak of a shorter record says nothing of a test)."""
+    lim = limits or DropLimits()
+    return {"hic15": lim.hic15_window_s, "hic36": lim.hic36_window_s,
+            "dri": 2 * math.pi / lim.dri_omega}.get(name, lim.clip_duration_s)
+
+
+def _judged(c: Criterion, duration_s: float, needed_s: float) -> Criterion:
+    # samples are instants: a record of n samples at fs spans n/fs (the 3 ms clip needs 37.5)
+    if duration_s + 1e-12 >= needed_s and math.isfinite(c.value):
+        return c
+    note = f"needs {needed_s * 1e3:.3g} ms of data, has {duration_s * 1e3:.3g} ms"
+    return dataclasses.replace(c, passed=None, evaluable=False,
+                               note=f"{c.note}; {note}" if c.note else note)

@@ -11,11 +11,11 @@ from rclpy.node import Node
 from rigtwin_interfaces.msg import ComparisonReport, TestEvent
 
 from msgs_py import topics
-from msgs_py.assembly import StreamAssembly
+from msgs_py.assembly import Liveness, StreamAssembly
 from msgs_py.blocks import Block
 from msgs_py.catalogue import DROP_RIG_CHANNELS
 from msgs_py.channelset import ChannelSet
-from msgs_py.messages import comparison_report, event_name
+from msgs_py.messages import Completeness, comparison_report, event_name
 from msgs_py.ros.messages import live
 from msgs_py.ros.runtime import LATCHED_QOS, GapReporter, run_node, stop_soon
 from msgs_py.ros.streams import subscribe_stream
@@ -25,10 +25,15 @@ from rig_nodes.core.compare.sets import SetComparison, channel_score_fields, com
 class _Side(StreamAssembly):
     """One side (live or reference) of the comparison: its streams and its events."""
 
+    def __init__(self, channels: list[str], stale_after_s: float) -> None:
+        self.liveness = Liveness(stale_after_s)
+        super().__init__(channels)
+
     def reset(self) -> None:
         super().reset()
         self.events: dict[str, float] = {}
         self.last_block_at: float | None = None
+        self.liveness.reset()
 
     def channelset(self) -> ChannelSet | None:
         return self.overlapping(self.channels, min_samples=16)
@@ -48,6 +53,8 @@ class ComparatorNode(Node):
             description="s after both ENDs to wait for incomplete channels"))
         p("idle_end", 2.0, ParameterDescriptor(
             description="s without new blocks after which a side without END events has ended"))
+        p("stale_after", 0.05, ParameterDescriptor(
+            description="s without samples mid-test after which a side is reported stale"))
         p("report_dir", "", ParameterDescriptor(description="write the final report files here"))
         p("exit_when_done", False, ParameterDescriptor(description="stop after the final report"))
         p("report_subscribers", 0, ParameterDescriptor(
@@ -63,7 +70,8 @@ class ComparatorNode(Node):
         self.exit_when_done = bool(g("exit_when_done"))
         self.report_subscribers = int(g("report_subscribers"))
         self.gaps = GapReporter(self)
-        self.sides = {"test": _Side(self.channels), "reference": _Side(self.channels)}
+        stale_after = float(g("stale_after"))
+        self.sides = {side: _Side(self.channels, stale_after) for side in ("test", "reference")}
         self.pub = self.create_publisher(ComparisonReport, topics.comparison_topic(g("namespace")),
                                          LATCHED_QOS)
         for side, ns in (("test", g("namespace")), ("reference", g("reference_namespace"))):
@@ -73,6 +81,7 @@ class ComparatorNode(Node):
             self.create_subscription(TestEvent, topics.events_topic(ns),
                                      lambda m, s=side: self.on_event(s, m), LATCHED_QOS)
         self.create_timer(float(g("report_period")), self.on_timer)
+        self.create_timer(min(0.01, stale_after / 4), self.on_watch)
         self.changed = False
         self.both_ended_at: float | None = None
         self.final_result: dict | None = None
@@ -84,6 +93,8 @@ class ComparatorNode(Node):
             self.gaps.report(gap, f"{side}/{gap.channel_id}")
         s.test_id = test_id
         s.last_block_at = time.monotonic()
+        if s.liveness.fed(s.last_block_at):
+            self.gaps.report_resumed(f"{side} samples")
         self.changed = True
         self._final_if_complete()
 
@@ -97,6 +108,26 @@ class ComparatorNode(Node):
             if all(x.end_index is not None for x in self.sides.values()):
                 self.both_ended_at = time.monotonic()
         self._final_if_complete()
+
+    def on_watch(self) -> None:
+        """Liveness: a side that stops mid-test is reported within ``stale_after``."""
+        now = time.monotonic()
+        for side, s in self.sides.items():
+            running = bool(s.next_index) and not s.ended and self.final_result is None
+            silent = s.liveness.check(now, running)
+            if silent is not None:
+                self.gaps.report_stale(f"{side} samples", silent, s.short_of_end())
+
+    def completeness(self, final: bool) -> Completeness:
+        """Both sides' completeness as one (channels named side/channel)."""
+        statuses = {side: s.status(s.liveness.stalls) for side, s in self.sides.items()}
+        complete = all(st.complete for st in statuses.values())
+        lost = {f"{side}/{c}": n for side, st in statuses.items() for c, n in st.lost.items()}
+        notes = [f"{side}: {note}" for side, st in statuses.items() for note in st.notes()]
+        verdict = ("compared" if complete else "incomplete") if final else "running"
+        return Completeness(complete, verdict, lost,
+                            sum(st.duplicate_samples for st in statuses.values()),
+                            sum(st.repaired_samples for st in statuses.values()), notes)
 
     def _compare(self) -> SetComparison | None:
         ref = self.sides["reference"].channelset()
@@ -114,9 +145,19 @@ class ComparatorNode(Node):
         res = comparison.result
         lag = res["alignment"]["lag_s"]
         scores = [{**channel_score_fields(entry), "lag": lag} for entry in res["channels"]]
+        done = self.completeness(final)
         self.pub.publish(comparison_report(
             live, scores, self.get_clock().now().nanoseconds, self.sides["test"].test_id,
-            self.sides["reference"].test_id, final, res["t0_s"] + res["n_samples"] / res["fs_hz"]))
+            self.sides["reference"].test_id, final, res["t0_s"] + res["n_samples"] / res["fs_hz"],
+            done))
+        if final:
+            res["completeness"] = {"complete": done.complete, "verdict": done.verdict,
+                                   "lost_by_channel": {c: n for c, n in done.lost.items() if n},
+                                   "duplicate_samples": done.duplicate_samples,
+                                   "repaired_samples": done.repaired_samples,
+                                   "notes": list(done.notes)}
+            for side, s in self.sides.items():
+                self.gaps.report_status(f"{side} samples", s.status(s.liveness.stalls))
 
     def on_timer(self) -> None:
         if self.final_result is not None:
@@ -137,10 +178,13 @@ class ComparatorNode(Node):
             self._final()
 
     def _final_if_complete(self) -> None:
-        if self.final_result is None and all(s.complete for s in self.sides.values()):
+        if self.final_result is None and all(s.ended for s in self.sides.values()):
             self._final()
 
     def _final(self) -> None:
+        for side in self.sides.values():
+            if side.end_index is None and not side.events and side.next_index:
+                side.end(max(side.next_index.values()))  # no test events: the data's own end
         comparison = self._compare()
         if comparison is None:
             self.get_logger().error("nothing to compare at the end of the test")

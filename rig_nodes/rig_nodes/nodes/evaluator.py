@@ -9,15 +9,15 @@ from rclpy.node import Node
 from rigtwin_interfaces.msg import CriteriaReport, TestEvent
 
 from msgs_py import topics
-from msgs_py.assembly import StreamAssembly
+from msgs_py.assembly import Liveness, StreamAssembly
 from msgs_py.blocks import Block
 from msgs_py.catalogue import DROP_RIG_CHANNELS, check_channels
-from msgs_py.messages import criteria_report, event_name
+from msgs_py.messages import Completeness, criteria_report, event_name
 from msgs_py.ros.messages import live
 from msgs_py.ros.runtime import LATCHED_QOS, GapReporter, run_node, stop_soon
 from msgs_py.ros.streams import subscribe_stream
 from rig_nodes.core.criteria import evaluate
-from rig_nodes.report.json_report import criteria_dicts, write_json
+from rig_nodes.report.json_report import criteria_dicts, judged, overall_verdict, write_json
 
 
 class EvaluatorNode(Node):
@@ -30,6 +30,8 @@ class EvaluatorNode(Node):
         p("report_period", 0.1, ParameterDescriptor(description="s between running reports"))
         p("final_timeout", 10.0, ParameterDescriptor(
             description="s after END to wait for channels that are still incomplete"))
+        p("stale_after", 0.05, ParameterDescriptor(
+            description="s without samples mid-test after which the input is reported stale"))
         p("report_path", "", ParameterDescriptor(description="write the final report.json here"))
         p("exit_when_done", False, ParameterDescriptor(description="stop after the final report"))
         p("report_subscribers", 0, ParameterDescriptor(
@@ -47,12 +49,18 @@ class EvaluatorNode(Node):
         subscribe_stream(self, source, ns, channels, self.on_blocks)
         self.create_subscription(TestEvent, topics.events_topic(ns), self.on_event, LATCHED_QOS)
         self.create_timer(float(g("report_period")), self.on_timer)
+        self.liveness = Liveness(float(g("stale_after")))
+        self.create_timer(min(0.01, self.liveness.stale_after_s / 4), self.on_watch)
+        self.source = source
         self._reset()
         self.final_report: list[dict] | None = None
+        self.status = self.stream.status()
+        self.verdict = "running"
         self.done = False
 
     def _reset(self) -> None:
         self.stream = StreamAssembly(self.channels)
+        self.liveness.reset()
         self.end_seen_at: float | None = None
         self.changed = False
         self._next_running = 0.0
@@ -60,6 +68,8 @@ class EvaluatorNode(Node):
     def on_blocks(self, blocks: list[Block], _stamp_ns: int, test_id: str) -> None:
         for gap in self.stream.add_blocks(blocks):
             self.gaps.report(gap, gap.channel_id)
+        if self.liveness.fed(time.monotonic()):
+            self.gaps.report_resumed(f"{self.source} samples")
         self.stream.test_id = test_id
         self.changed = True
         self._finalise_if_complete()
@@ -74,14 +84,32 @@ class EvaluatorNode(Node):
             self.stream.test_id = msg.test_id
             self._finalise_if_complete()
 
+    def on_watch(self) -> None:
+        """Liveness: a stream that stops mid-test is reported within ``stale_after``."""
+        running = bool(self.stream.next_index) and not self.stream.ended
+        silent = self.liveness.check(time.monotonic(), running)
+        if silent is not None:
+            self.gaps.report_stale(f"{self.source} samples", silent, self.stream.short_of_end())
+
     def _evaluate(self, final: bool) -> list[dict]:
         chset = self.stream.overlapping()
+        status = self.stream.status(self.liveness.stalls)
         if chset is None:
-            return []
-        crit = criteria_dicts(evaluate(chset.channels, chset.fs, t0=chset.t0))
+            crit, until = [], 0.0
+            if not final:
+                return []
+        else:
+            crit = criteria_dicts(evaluate(chset.channels, chset.fs, t0=chset.t0))
+            until = chset.t0 + chset.n_samples / chset.fs
+        if final:
+            crit = judged(crit, status.complete)
+            done = Completeness.of(status, overall_verdict(crit, status.complete))
+        else:
+            done = Completeness.of(status, "running")
+        self.status, self.verdict = status, done.verdict
         stamp_ns = self.get_clock().now().nanoseconds
-        until = chset.t0 + chset.n_samples / chset.fs
-        self.pub.publish(criteria_report(live, crit, stamp_ns, self.stream.test_id, final, until))
+        self.pub.publish(criteria_report(live, crit, stamp_ns, self.stream.test_id, final, until,
+                                         done))
         return crit
 
     def on_timer(self) -> None:
@@ -100,16 +128,19 @@ class EvaluatorNode(Node):
             self._final()
 
     def _finalise_if_complete(self) -> None:
-        if self.stream.complete:
+        if self.stream.ended:  # every stream reached END: nothing more is coming
             self._final()
 
     def _final(self) -> None:
         crit = self._evaluate(final=True)
         self.final_report = crit
-        lost, test_id = self.stream.lost_samples, self.stream.test_id
+        status, test_id = self.status, self.stream.test_id
+        self.gaps.report_status(f"{self.source} samples of {test_id}", status)
         if self.report_path:
-            write_json(self.report_path, {"test_id": test_id, "criteria": crit, "lost_samples": lost})
-        self.get_logger().info(f"final criteria of {test_id} ({lost} samples lost)")
+            write_json(self.report_path, {"test_id": test_id, "verdict": self.verdict,
+                                          "criteria": crit, **status.as_dict()})
+        self.get_logger().info(f"final criteria of {test_id}: {self.verdict} "
+                               f"({status.lost_samples} samples lost)")
         self._reset()
         if self.exit_when_done:
             # the latched report needs its publisher alive until the subscribers have it

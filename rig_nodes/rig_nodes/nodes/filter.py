@@ -7,6 +7,8 @@ arrive aligned run as one stacked filter. The END event flushes the tails.
 """
 from __future__ import annotations
 
+import time
+
 import numpy as np
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.node import Node
@@ -93,6 +95,9 @@ class CfcFilterNode(Node):
         self.subs = subscribe_stream(self, "raw", ns, channels, self.on_blocks)
         self.create_subscription(TestEvent, topics.events_topic(ns), self.on_event, LATCHED_QOS)
         self.progress = StreamProgress(channels)
+        self._last_block_at = time.monotonic()
+        self._reported = False
+        self.create_timer(0.25, self._check_end)
         warm_up()
 
     def _aligned_groups(self, blocks: list[Block]) -> list[list[Block]]:
@@ -108,29 +113,52 @@ class CfcFilterNode(Node):
         out: list[Block] = []
         for group in self._aligned_groups(blocks):
             key = tuple(b.channel_id for b in group)
+            # the filter state cannot bridge missing samples: report, and continue the stream;
+            # samples it has filtered before (history sent again) are not filtered twice
+            extended = 0
+            for cid in key:
+                accepted = self.progress.accept(cid, group[0].first_index, group[0].data.size)
+                if accepted.gap is not None:
+                    self.gaps.report(accepted.gap, topics.raw_topic(cid))
+                extended = accepted.extended
+            self._last_block_at = time.monotonic()
+            if not extended:
+                continue
             stream = self.streams.get(key)
             if stream is None:
                 stream = self.streams[key] = _Stream(group, self.classes[key[0]], self.variant)
+                stream.next_out = group[0].first_index + group[0].data.size - extended
             stream.test_id = test_id
-            # the filter state cannot bridge missing samples: report, and continue the stream
-            for cid in key:
-                gap = self.progress.advance(cid, group[0].first_index, group[0].data.size)
-                if gap is not None:
-                    self.gaps.report(gap, topics.raw_topic(cid))
             data = group[0].data if len(group) == 1 else np.stack([b.data for b in group])
-            out += stream.output(stream.filter.push(data))
+            out += stream.output(stream.filter.push(data[..., data.shape[-1] - extended:]))
         self.out.publish(out, stamp_ns, test_id)
         self._flush_complete(stamp_ns)
 
     def on_event(self, msg: TestEvent) -> None:
         # Events travel on their own topic, so END may overtake the last blocks: each stream
         # is flushed once its input has reached END's sample index.
-        if event_name(msg) == "armed":
+        # a new test starts once the last one ended (the latched ARMED of the running test
+        # may come after its first blocks, e.g. to a restarted filter)
+        if event_name(msg) == "armed" and self.progress.end_index is not None:
             self.progress.reset()
+            self._reported = False
         if event_name(msg) != "end":
             return
         self.progress.end(msg.sample_index)
+        self.progress.test_id = msg.test_id
         self._flush_complete(msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec)
+
+    INPUT_GIVE_UP_S = 1.0
+
+    def _check_end(self) -> None:
+        """Once END is known: report the test's raw input as complete, or, when it stays
+        short of END for INPUT_GIVE_UP_S, the samples it lost (also those missing at the end)."""
+        p = self.progress
+        if self._reported or p.end_index is None or not p.next_index:
+            return
+        if p.ended or time.monotonic() - self._last_block_at > self.INPUT_GIVE_UP_S:
+            self._reported = True
+            self.gaps.report_status(f"raw samples of {p.test_id or 'the test'}", p.status())
 
     def _flush_complete(self, stamp_ns: int) -> None:
         done = [key for key in self.streams if all(map(self.progress.reached_end, key))]

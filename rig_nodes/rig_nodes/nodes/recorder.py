@@ -1,10 +1,18 @@
 """Recorder node: every rig topic into a rosbag2 MCAP bag (metadata version 9) with the message
 definitions embedded. Messages are taken serialised (CDR) and written as they came, so the
-recorder never deserialises a sample block. SIGINT / SIGTERM / the end of the test finalise
-the bag; until then it lives in a temporary folder beside its final path."""
+recorder never deserialises a sample block; samples recorded before (history a restarted node
+sends again) are not written twice.
+
+The bag is written under its final name as the test runs, in MCAP chunks that close at 64 KiB
+or every 100 ms (``sync_period``), whichever comes first: each closed chunk is flushed to the
+operating system at once and the file is fsynced every ``sync_period``. A killed recorder
+therefore leaves everything up to its last closed chunk, which ``rigtwin bag recover`` makes
+readable again. SIGINT / SIGTERM / the end of the test finalise the bag (summary and
+metadata.yaml); a bag closed before its test's END is marked incomplete in metadata.yaml."""
 from __future__ import annotations
 
 import time
+from dataclasses import replace
 
 from diagnostic_msgs.msg import DiagnosticArray
 from rcl_interfaces.msg import ParameterDescriptor
@@ -13,9 +21,9 @@ from rigtwin_interfaces.msg import ComparisonReport, CriteriaReport, SampleBlock
 
 from msgs_py import interfaces, topics
 from msgs_py.assembly import StreamProgress
-from msgs_py.bags import BagWriter
+from msgs_py.bags import COMPLETE_KEY, INCOMPLETE_REASON_KEY, BagWriter
 from msgs_py.catalogue import DROP_RIG_CHANNELS
-from msgs_py.cdr import decode_blocks
+from msgs_py.cdr import decode_blocks, encode_sample_block, encode_sample_frame
 from msgs_py.messages import event_name
 from msgs_py.ros.runtime import DIAGNOSTICS_QOS, LATCHED_QOS, STREAM_QOS, GapReporter, run_node
 
@@ -42,7 +50,10 @@ class RecorderNode(Node):
         output = g("output")
         if not output:
             raise ValueError("parameter output: the bag path is required")
-        self.bag = BagWriter(output, overwrite=bool(g("overwrite")))
+        p("sync_period", 0.1, ParameterDescriptor(
+            description="s between closing the pending chunk and fsyncing the bag"))
+        self.bag = BagWriter(output, overwrite=bool(g("overwrite")), live=True)
+        self.create_timer(float(g("sync_period")), self._sync)
         self.gaps = GapReporter(self)
         self.stop_after_final = bool(g("stop_after_final"))
         self.need = {"criteria"} | ({"comparison"} if g("wait_for_comparison") else set())
@@ -90,16 +101,34 @@ class RecorderNode(Node):
         def write(cdr: bytes) -> None:
             if self._closed:
                 return
-            self.bag.write_cdr(topic, msgtype, time.time_ns(), cdr)
-            self._last_write = time.monotonic()
-            if progress is not None:
-                for block in decode_blocks(cdr, frame)[0]:
-                    gap = progress.advance(block.channel_id, block.first_index, block.data.size)
-                    # samples missing from the recording (a block starting before the expected
-                    # index is a repeat or the next test, not a loss)
-                    if gap is not None and gap.missing > 0:
-                        self.gaps.report(gap, topic)
+            # every sample of a stream message may be in the bag already: then nothing is written
+            for message in [cdr] if progress is None else self._new_samples(cdr, frame, progress, topic):
+                self.bag.write_cdr(topic, msgtype, time.time_ns(), message)
+                self._last_write = time.monotonic()
         self.create_subscription(msg_cls, topic, write, qos, raw=True)
+
+    def _new_samples(self, cdr: bytes, frame: bool, progress: StreamProgress,
+                     topic: str) -> list[bytes]:
+        """The message as it came, nothing when it brings nothing new, or re-encoded with only
+        the samples not recorded before (history sent again after a restart)."""
+        blocks, stamp_ns, test_id = decode_blocks(cdr, frame)
+        kept, trimmed = [], False
+        for block in blocks:
+            accepted = progress.accept(block.channel_id, block.first_index, block.data.size)
+            if accepted.gap is not None:
+                self.gaps.report(accepted.gap, topic)
+            if accepted.new == ((block.first_index, block.first_index + block.data.size),):
+                kept.append(block)
+                continue
+            trimmed = True
+            for a, b in accepted.new:
+                kept.append(replace(block, first_index=a,
+                                    data=block.data[a - block.first_index:b - block.first_index]))
+        if not trimmed:
+            return [cdr]
+        if frame:
+            return [encode_sample_frame(kept, stamp_ns, test_id)] if kept else []
+        return [encode_sample_block(b, stamp_ns, test_id) for b in kept]
 
     def _on_event(self, namespace: str, msg: TestEvent) -> None:
         if event_name(msg) == "end":
@@ -124,15 +153,37 @@ class RecorderNode(Node):
         live = [key for key, names in self.stage_topics.items()
                 if key in self.expected or any(self.count_publishers(t) > 0 for t in names)]
         ended = any(p.end_index is not None for p in self.progress.values())
-        whole = ended and all(self.progress[key].complete for key in live)
+        whole = ended and all(self.progress[key].ended for key in live)
         if (whole and quiet > self.QUIET_S) or quiet > self.GIVE_UP_S:
             if not whole:
                 self.get_logger().warning("closing the bag with streams short of the END event")
             self.done = True
 
+    def _sync(self) -> None:
+        if not self._closed:
+            self.bag.sync()
+
+    def _live_stages(self) -> dict[tuple[str, str], StreamProgress]:
+        return {key: p for key, p in self.progress.items() if key in self.expected or p.next_index}
+
     def close(self) -> None:
         if not self._closed:
             self._closed = True
+            stages = self._live_stages()
+            short = {f"{ns or '/'}:{stage}": p.status() for (ns, stage), p in stages.items()
+                     if not p.complete}
+            for (ns, stage), p in stages.items():
+                self.gaps.report_status(f"recorded {stage} samples{' of ' + ns if ns else ''}",
+                                        p.status())
+            if not stages or short:
+                reasons = [f"{key}: " + ("no END event" if st.lost_samples == 0 and not st.ended
+                                         else f"{st.lost_samples} samples missing")
+                           for key, st in short.items()] or ["no sample streams recorded"]
+                self.bag.set_custom_data(COMPLETE_KEY, "false")
+                self.bag.set_custom_data(INCOMPLETE_REASON_KEY, "closed before the test was whole: "
+                                         + "; ".join(reasons))
+            else:
+                self.bag.set_custom_data(COMPLETE_KEY, "true")
             path = self.bag.close()
             self.get_logger().info(f"bag written: {path} ({self.bag.messages} messages)")
 

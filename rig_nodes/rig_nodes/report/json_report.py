@@ -7,14 +7,38 @@ from pathlib import Path
 from typing import Any
 
 from msgs_py.channelset import ChannelSet
-from rig_nodes.core.criteria import Criterion, evaluate
+from rig_nodes.core.criteria import NOT_EVALUABLE, Criterion, evaluate
 from rig_nodes.core.io.atomic import atomic_write_text
+
+INCOMPLETE = "incomplete"
 
 
 def criterion_dict(c: Criterion) -> dict[str, Any]:
-    """The command line's JSON shape: name, value, unit, limit, pass, time_s."""
+    """The command line's JSON shape: name, value, unit, limit, pass, time_s, verdict (pass,
+    fail, not evaluable, incomplete; "" without a limit); ``pass`` is None unless the verdict
+    is pass or fail."""
     return {"name": c.name, "value": _finite(c.value), "unit": c.unit,
-            "limit": c.limit, "pass": c.passed, "time_s": c.time_s}
+            "limit": c.limit, "pass": c.passed, "time_s": c.time_s, "verdict": c.verdict}
+
+
+def judged(criteria: list[dict[str, Any]], complete: bool) -> list[dict[str, Any]]:
+    """The criteria of a test whose data are ``complete`` or not: on incomplete data no
+    criterion with a limit passes or fails, its verdict is "incomplete"."""
+    if complete:
+        return criteria
+    return [{**c, "pass": None, "verdict": INCOMPLETE} if c["limit"] is not None else c
+            for c in criteria]
+
+
+def overall_verdict(criteria: list[dict[str, Any]], complete: bool) -> str:
+    """incomplete, not evaluable, fail or pass: a verdict is never better than its data."""
+    if not complete:
+        return INCOMPLETE
+    verdicts = {c.get("verdict", "") for c in criteria}
+    for worst in (INCOMPLETE, NOT_EVALUABLE, "fail"):
+        if worst in verdicts:
+            return worst
+    return "pass" if criteria else NOT_EVALUABLE
 
 
 def criteria_dicts(criteria: list[Criterion]) -> list[dict[str, Any]]:

@@ -4,6 +4,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from rig_nodes.cli.options import add_incomplete_option, incomplete_exit
 from rig_nodes.cli.text import format_comparison, print_json
 
 NAME = "compare"
@@ -18,6 +19,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")
     p.add_argument("--report", type=Path, default=None, metavar="DIR",
                    help="write report.json, PNG plots and report.html into DIR (must not exist)")
+    add_incomplete_option(p)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -28,6 +30,12 @@ def run(args: argparse.Namespace) -> int:
     by_events = "impact" in reference.events and "impact" in test.events
     comparison = compare_sets(reference.channels, test.channels, args.channels or None,
                               aligned_by_events=by_events)
+    problems = {f"reference {args.reference}": reference.problems, f"test {args.test}": test.problems}
+    complete = not any(problems.values())
+    comparison.result["completeness"] = {
+        "complete": complete, "verdict": "compared" if complete else "incomplete",
+        "reference": {"complete": reference.complete, "problems": reference.problems},
+        "test": {"complete": test.complete, "problems": test.problems}}
     if args.report:
         from rig_nodes.core.io.atomic import atomic_directory
         from rig_nodes.report.comparison_html import write_comparison_report
@@ -43,4 +51,7 @@ def run(args: argparse.Namespace) -> int:
         print_json(comparison.result)
     else:
         print(format_comparison(comparison.result, reference.label, test.label))
-    return 0
+        if not complete:
+            print("INCOMPLETE: the scores judge incomplete data (" + "; ".join(
+                f"{label}: {', '.join(why)}" for label, why in problems.items() if why) + ")")
+    return incomplete_exit(problems, args.allow_incomplete)

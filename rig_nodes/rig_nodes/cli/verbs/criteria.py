@@ -1,34 +1,47 @@
-"""``rigtwin criteria``: injury criteria of the channels of a CSV file."""
+"""``rigtwin criteria``: injury criteria of the channels of a CSV file or a bag."""
 from __future__ import annotations
 
 import argparse
 from pathlib import Path
 
-from rig_nodes.cli.options import add_cfc_options, read_csv
+from rig_nodes.cli.options import add_cfc_options, add_incomplete_option, incomplete_exit
 from rig_nodes.cli.text import format_criteria, print_json
 
 NAME = "criteria"
-HELP = "injury criteria of the channels of a CSV file"
+HELP = "injury criteria of the channels of a CSV file or a bag"
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("input", type=Path)
+    p.add_argument("input", type=Path, help="channel CSV or bag (folder or .mcap)")
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")
     add_cfc_options(p, required=False)
+    add_incomplete_option(p)
 
 
 def run(args: argparse.Namespace) -> int:
+    from msgs_py.catalogue import CATALOGUE
     from rig_nodes.core.cfc import filter_channelset
-    from rig_nodes.report.json_report import criteria_of
+    from rig_nodes.core.io.recordings import is_bag, load_recording
+    from rig_nodes.report.json_report import criteria_of, judged, overall_verdict
 
-    chset = read_csv(args.input)
+    if is_bag(args.input):
+        recording = load_recording(args.input)
+    else:
+        from rig_nodes.core.io.csv_io import read_channel_csv
+        from rig_nodes.core.io.recordings import Recording
+
+        recording = Recording(args.input.stem, read_channel_csv(args.input, known_channels=CATALOGUE))
+    chset = recording.channels
     if args.cfc:
         chset = filter_channelset(chset, args.cfc, args.variant)
-    criteria = criteria_of(chset)
+    criteria = judged(criteria_of(chset), recording.complete)
     if not criteria:
         raise ValueError(f"{args.input}: no channel that any criterion uses")
+    verdict = overall_verdict(criteria, recording.complete)
     if args.json:
-        print_json({"criteria": criteria})
+        print_json({"criteria": criteria, "complete": recording.complete, "verdict": verdict,
+                    "problems": recording.problems})
     else:
         print(format_criteria(criteria))
-    return 0
+        print(f"verdict: {verdict}")
+    return incomplete_exit({str(args.input): recording.problems}, args.allow_incomplete)

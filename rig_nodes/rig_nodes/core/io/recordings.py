@@ -24,6 +24,12 @@ class Recording:
     channels: ChannelSet
     events: dict[str, float] = field(default_factory=dict)
     criteria: list[dict] = field(default_factory=list)
+    problems: list[str] = field(default_factory=list)  # why it is incomplete; empty: complete
+    status: dict = field(default_factory=dict)  # per stage: StreamStatus.as_dict()
+
+    @property
+    def complete(self) -> bool:
+        return not self.problems
 
 
 def is_bag(path: Path) -> bool:
@@ -37,7 +43,8 @@ def load_recording(path: Path, prefer: str = "filtered") -> Recording:
     if is_bag(path):
         contents = read_bag(path)
         return Recording(contents.test_id or path.stem, contents.channels(prefer),
-                         contents.events, contents.criteria)
+                         contents.events, contents.criteria, contents.problems(),
+                         {stage: st.as_dict() for stage, st in contents.status.items()})
     if path.suffix.lower() == ".csv":
         return Recording(path.stem, read_channel_csv(path))
     raise ValueError(f"{path}: not a bag (folder with metadata.yaml, .mcap, .db3) or a .csv file")
@@ -47,6 +54,7 @@ def import_csv(src: Path, out: Path) -> Path:
     chset = read_channel_csv(src)
     return write_channelset_bag(out, chset, test_id=src.stem, scenario="imported-csv",
                                 custom_data={"rigtwin.source": f"csv:{src.name}"})
+
 
 
 def import_isomme(src: Path, out: Path) -> Path:

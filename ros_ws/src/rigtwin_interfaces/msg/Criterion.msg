@@ -4,5 +4,6 @@ float64 value
 string unit               # N, g, m, "-" (dimensionless), bool
 bool has_limit
 float64 limit             # meaningful only when has_limit
-bool passed               # value within its limit (true when there is no limit)
+bool passed               # verdict is pass (true when there is no limit and the data suffice)
+string verdict            # pass, fail, incomplete, not evaluable (too little data), "" (no limit)
 float64 time_of_peak      # s since the test's time zero; NaN when not applicable

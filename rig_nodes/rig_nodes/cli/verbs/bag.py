@@ -1,0 +1,38 @@
+"""``rigtwin bag``: bag maintenance; ``rigtwin bag recover BAG`` rebuilds a bag whose recorder
+was killed (summary, chunk indexes and metadata.yaml from every whole chunk)."""
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from rig_nodes.cli.text import print_json
+
+NAME = "bag"
+HELP = "bag maintenance: recover a bag whose recorder died"
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("action", choices=["recover"], help="recover: rebuild summary and metadata.yaml")
+    p.add_argument("bag", type=Path, help="bag folder (or its .mcap file)")
+    p.add_argument("--json", action="store_true", help="print JSON instead of a line")
+
+
+def run(args: argparse.Namespace) -> int:
+    from msgs_py.bags import read_bag, recover_bag
+
+    result = recover_bag(args.bag)
+    contents = read_bag(result.path)  # it opens again: the proof that the recovery worked
+    summary = {"bag": str(result.path), "messages": result.messages,
+               "duration_s": round(result.duration_s, 6),
+               "truncated_bytes": result.truncated_bytes,
+               "damaged_file_kept_as": str(result.kept_original),
+               "complete": contents.complete, "problems": contents.problems()}
+    if args.json:
+        print_json(summary)
+    else:
+        print(f"recovered {result.path}: {result.messages} messages over {result.duration_s:.3f} s "
+              f"({result.truncated_bytes} bytes of an unfinished chunk dropped; the damaged file is "
+              f"kept as {result.kept_original.name})")
+        if contents.problems():
+            print("incomplete: " + "; ".join(contents.problems()))
+    return 0

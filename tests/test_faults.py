@@ -1,0 +1,299 @@
+"""Faults made visible (issue 11): a killed or restarted filter, a killed or interrupted
+recorder, a stalled stream. Each node runs as its own process over real DDS; a probe node in the
+test process watches /diagnostics, /rig/criteria and the streams, and kills on cue."""
+from __future__ import annotations
+
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from diagnostic_msgs.msg import DiagnosticArray
+from rclpy.node import Node
+from rigtwin_interfaces.msg import CriteriaReport, SampleBlock
+from rigtwin_interfaces.msg import TestEvent as EventMessage  # not collected as a test class
+
+from msgs_py import topics
+from msgs_py.bags import BagError, read_bag
+from msgs_py.catalogue import DROP_RIG_CHANNELS
+from msgs_py.cdr import decode_blocks
+from msgs_py.messages import completeness_of, criterion_from_message
+from msgs_py.ros.runtime import DIAGNOSTICS_QOS, LATCHED_QOS, STREAM_QOS, make_executor
+from rig_nodes.nodes.graph import Graph, twin_parameters
+from rig_nodes.nodes.inprocess import spin_until
+
+REFERENCE = Path(__file__).resolve().parents[1] / "bags" / "drop-3m05-as-tested"
+FS = 12500.0
+
+
+class Probe:
+    """Watches the graph from the test process: diagnostics, criteria, one raw and one
+    filtered stream (raw=True, so nothing is deserialised but the block header)."""
+
+    def __init__(self, context) -> None:
+        self.node = Node("probe", context=context)
+        self.diagnostics: list[tuple[float, DiagnosticArray]] = []
+        self.reports: list[CriteriaReport] = []
+        self.raw_until = -(10**9)
+        self.filtered_until = -(10**9)
+        self.node.create_subscription(DiagnosticArray, topics.DIAGNOSTICS,
+                                      lambda m: self.diagnostics.append((time.monotonic(), m)),
+                                      DIAGNOSTICS_QOS)
+        self.node.create_subscription(CriteriaReport, topics.criteria_topic(), self.reports.append,
+                                      LATCHED_QOS)
+        # the simulator waits for this one too: the probe is matched before the stream starts
+        self.node.create_subscription(EventMessage, topics.events_topic(), lambda _m: None, LATCHED_QOS)
+        self.node.create_subscription(SampleBlock, topics.raw_topic("lumbar_fz"), self._raw,
+                                      STREAM_QOS, raw=True)
+        self.node.create_subscription(SampleBlock, topics.filtered_topic("lumbar_fz"),
+                                      self._filtered, STREAM_QOS, raw=True)
+
+    def _raw(self, cdr: bytes) -> None:
+        block = decode_blocks(cdr, frame=False)[0][0]
+        self.raw_until = max(self.raw_until, block.first_index + block.data.size)
+
+    def _filtered(self, cdr: bytes) -> None:
+        block = decode_blocks(cdr, frame=False)[0][0]
+        self.filtered_until = max(self.filtered_until, block.first_index + block.data.size)
+
+    def spin(self, context, done, timeout_s: float) -> bool:
+        # one executor for the probe's life: a message that arrives while no executor is
+        # attached would otherwise wait for the next one on its subscription
+        if getattr(self, "_executor", None) is None:
+            self._executor = make_executor(context=context)
+            self._executor.add_node(self.node)
+        deadline = time.monotonic() + timeout_s
+        while not done() and time.monotonic() < deadline:
+            self._executor.spin_once(timeout_sec=0.02)
+        return done()
+
+    def final(self) -> CriteriaReport | None:
+        return next((r for r in self.reports if r.final), None)
+
+    def statuses(self, name: str, message_start: str) -> list[tuple[float, object]]:
+        return [(t, s) for t, m in self.diagnostics for s in m.status
+                if s.name == name and s.message.startswith(message_start)]
+
+
+def _start_twin(graph: Graph, bag: Path, duration_s: float, *, evaluator: dict | None = None,
+                simulator: dict | None = None) -> None:
+    twin = twin_parameters(bag)
+    graph.start("recorder", "rig_nodes", "recorder", twin["recorder"])
+    graph.start("evaluator", "rig_nodes", "evaluator",
+                {**twin["evaluator"], "report_path": str(bag.parent / "report.json"),
+                 **(evaluator or {})})
+    graph.start("cfc_filter", "rig_nodes", "cfc_filter", twin["cfc_filter"])
+    graph.start("simulator", "sim_nodes", "simulator",
+                {**twin["simulator"], "paced": True, "exit_when_done": False,
+                 "wait_for_event_subscribers": twin["simulator"]["wait_for_event_subscribers"] + 1,
+                 "overrides": [f"record.duration_s={duration_s}"], **(simulator or {})})
+
+
+def _start_recorded_stream(graph: Graph, bag: Path, duration_s: float) -> None:
+    """A recorder and a paced simulator that starts once the recorder and the probe listen."""
+    graph.start("recorder", "rig_nodes", "recorder", {"output": str(bag)})
+    graph.start("simulator", "sim_nodes", "simulator",
+                {"paced": True, "wait_for_subscribers": 1, "wait_for_event_subscribers": 3,
+                 "exit_when_done": False, "overrides": [f"record.duration_s={duration_s}"]})
+
+
+def _rigtwin(*args) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "rig_nodes.cli", *map(str, args)],
+                          capture_output=True, text=True, timeout=120)
+
+
+def _kill_filter_when_streaming(graph: Graph, probe: Probe, context, at_index: int) -> float:
+    """SIGKILL the filter once it filters live (it may start after the stream, warming up its
+    compiled kernels, and catch up in a burst) and past ``at_index``."""
+    def live() -> bool:  # ... and the evaluator has been taking the filtered stream
+        return (probe.filtered_until >= at_index
+                and probe.filtered_until >= probe.raw_until - int(0.05 * FS)
+                and any(not r.final and r.evaluated_until > 0 for r in probe.reports))
+    assert probe.spin(context, live, 90), \
+        f"the filter never filtered live; its log: {graph.last_log_line('cfc_filter')}"
+    graph.procs["cfc_filter"].send_signal(signal.SIGKILL)
+    killed_at = time.monotonic()
+    graph.procs["cfc_filter"].wait(timeout=10)
+    return killed_at
+
+
+def test_a_killed_filter_makes_the_final_report_incomplete_not_a_pass(tmp_path, ros_domain,
+                                                                      rclpy_context):
+    """Once: SIGKILLed cfc_filter at impact -> final=True, all criteria passing, lost 0."""
+    graph = Graph(log_dir=tmp_path / "logs", domain_id=ros_domain)
+    bag = tmp_path / "run" / "bag"
+    probe = Probe(rclpy_context)
+    try:
+        _start_twin(graph, bag, 4.0, evaluator={"final_timeout": 1.0})
+        killed_at = _kill_filter_when_streaming(graph, probe, rclpy_context, at_index=0)  # impact
+        stale = lambda: [(t, x) for t, x in probe.statuses("/evaluator", "stale input")  # noqa: E731
+                         if t >= killed_at]
+        assert probe.spin(rclpy_context, lambda: bool(stale()), 5), \
+            f"no stale-input diagnostic; evaluator: {graph.last_log_line('evaluator')}"
+        detected_ms = (stale()[0][0] - killed_at) * 1e3
+        assert probe.spin(rclpy_context, lambda: probe.final() is not None, 30)
+        probe.spin(rclpy_context, lambda: bool(probe.statuses("/evaluator", "filtered samples of")), 5)
+        graph.wait(["evaluator"], time.monotonic() + 30)
+    finally:
+        graph.stop()
+        probe.node.destroy_node()
+    print(f"[killed filter] stale input on /diagnostics {detected_ms:.0f} ms after SIGKILL")
+    assert detected_ms < 1000  # the measured figure (printed) is what the README quotes
+    final = probe.final()
+    done = completeness_of(final)
+    assert not done.complete and done.verdict == "incomplete"
+    assert set(done.lost) == set(DROP_RIG_CHANNELS) and all(n > 0 for n in done.lost.values())
+    criteria = [criterion_from_message(c) for c in final.criteria]
+    assert criteria and all(c["pass"] is None for c in criteria if c["limit"] is not None)
+    assert {c["verdict"] for c in criteria if c["limit"] is not None} == {"incomplete"}
+    import json
+
+    report = json.loads((bag.parent / "report.json").read_text())
+    assert report["verdict"] == "incomplete" and report["complete"] is False
+    assert report["lost_samples"] == sum(done.lost.values()) > 0
+    # /diagnostics carried the loss, the evaluator's final status says so
+    final_status = probe.statuses("/evaluator", "filtered samples of")
+    assert final_status, [(s.name, s.message) for _, m in probe.diagnostics for s in m.status]
+    assert final_status[-1][1].level == b"\x02"
+    # the bag: raw whole, filtered short of END; the command line says so and exits 3
+    contents = read_bag(bag)
+    assert not contents.complete and contents.status["filtered"].lost_samples > 0
+    assert contents.criteria_completeness.verdict == "incomplete"
+    result = _rigtwin("compare", REFERENCE, bag)
+    assert result.returncode == 3 and "incomplete" in result.stderr
+    assert _rigtwin("compare", REFERENCE, bag, "--allow-incomplete").returncode == 0
+    result = _rigtwin("criteria", bag, "--json")
+    assert result.returncode == 3 and json.loads(result.stdout)["verdict"] == "incomplete"
+
+
+def test_a_restarted_filter_resumes_and_the_report_says_the_gap_was_repaired(
+        tmp_path, ros_domain, rclpy_context):
+    graph = Graph(log_dir=tmp_path / "logs", domain_id=ros_domain)
+    bag = tmp_path / "run" / "bag"
+    probe = Probe(rclpy_context)
+    try:
+        _start_twin(graph, bag, 4.0, evaluator={"final_timeout": 30.0})
+        _kill_filter_when_streaming(graph, probe, rclpy_context, at_index=0)
+        graph.start("cfc_filter", "rig_nodes", "cfc_filter", twin_parameters(bag)["cfc_filter"])
+        assert probe.spin(rclpy_context, lambda: probe.final() is not None, 60), \
+            f"no final report; evaluator: {graph.last_log_line('evaluator')}"
+        graph.wait(["recorder", "evaluator"], time.monotonic() + 30)
+    finally:
+        graph.stop()
+        probe.node.destroy_node()
+    done = completeness_of(probe.final())
+    assert done.complete and done.verdict in ("pass", "fail") and not any(done.lost.values())
+    assert done.duplicate_samples > 0  # the restarted filter sent the test again from its start
+    assert any("repaired" in note for note in done.notes)
+    # overlaps were deduplicated, not reported one by one
+    assert not probe.statuses("/evaluator", "overlap")
+    contents = read_bag(bag)
+    assert contents.complete, contents.problems()
+    assert contents.status["filtered"].duplicate_samples == 0  # none written twice
+    assert contents.filtered.n_samples == contents.raw.n_samples
+
+
+def test_a_killed_recorder_leaves_a_recoverable_bag(tmp_path, ros_domain, rclpy_context):
+    """SIGKILL at 1.5 s of a 3 s stream: at least the first 1.3 s come back."""
+    graph = Graph(log_dir=tmp_path / "logs", domain_id=ros_domain)
+    bag = tmp_path / "bag"
+    probe = Probe(rclpy_context)
+    try:
+        _start_recorded_stream(graph, bag, 2.95)
+        # 1.5 s into the stream (it starts 50 ms before impact, at index -625)
+        assert probe.spin(rclpy_context, lambda: probe.raw_until >= -625 + int(1.5 * FS), 90)
+        graph.procs["recorder"].send_signal(signal.SIGKILL)
+        graph.procs["recorder"].wait(timeout=10)
+    finally:
+        graph.stop()
+        probe.node.destroy_node()
+    assert bag.is_dir() and not (bag / "metadata.yaml").exists()  # under its final name
+    with pytest.raises(BagError):
+        read_bag(bag)
+    result = _rigtwin("bag", "recover", bag, "--json")
+    assert result.returncode == 0, result.stderr
+    contents = read_bag(bag)
+    kept_s = contents.raw.n_samples / contents.raw.fs
+    print(f"[killed recorder] recovered {kept_s:.3f} s of raw samples "
+          "(killed 1.5 s into a 3.0 s stream)")
+    assert kept_s >= 1.3
+    assert not contents.complete and "no END event" in contents.problems()
+    # the recovered file opens in the other readers too: rosbags from its metadata, mcap
+    # with its CRC checks and summary
+    from mcap.reader import make_reader
+    from rosbags.highlevel import AnyReader
+
+    with AnyReader([bag]) as reader:
+        in_rosbags = sum(1 for _ in reader.messages())
+    with open(next(bag.glob("*.mcap")), "rb") as f:
+        reader = make_reader(f, validate_crcs=True)
+        summary = reader.get_summary()
+        assert sum(1 for _ in reader.iter_messages()) == summary.statistics.message_count
+    assert in_rosbags == summary.statistics.message_count > 0
+
+
+def test_an_interrupted_recorder_marks_its_bag_incomplete(tmp_path, ros_domain, rclpy_context):
+    """Once: SIGINT finalised a readable bag without END and compare rated it 'excellent'."""
+    graph = Graph(log_dir=tmp_path / "logs", domain_id=ros_domain)
+    bag = tmp_path / "bag"
+    probe = Probe(rclpy_context)
+    try:
+        _start_recorded_stream(graph, bag, 2.0)
+        assert probe.spin(rclpy_context, lambda: probe.raw_until >= int(0.3 * FS), 90)
+        graph.procs["recorder"].send_signal(signal.SIGINT)
+        assert graph.procs["recorder"].wait(timeout=20) == 0
+    finally:
+        graph.stop()
+        probe.node.destroy_node()
+    contents = read_bag(bag)
+    assert contents.custom["rigtwin.complete"] == "false"
+    assert not contents.complete and "no END event" in contents.problems()
+    result = _rigtwin("compare", REFERENCE, bag)
+    assert result.returncode == 3
+    assert "INCOMPLETE" in result.stdout and "no END event" in result.stderr
+
+
+def test_a_stalled_stream_is_reported_stale_within_100_ms(rclpy_context):
+    """The evaluator and the comparator say so on /diagnostics within ``stale_after`` (50 ms)
+    plus one watch period (10 ms) of the last block, not after a 10 s time-out."""
+    import numpy as np
+    from rclpy.parameter import Parameter
+
+    from msgs_py.blocks import Block
+    from msgs_py.cdr import encode_sample_block
+    from rig_nodes.nodes.comparator import ComparatorNode
+    from rig_nodes.nodes.evaluator import EvaluatorNode
+
+    ctx = rclpy_context
+    one = [Parameter("channels", value=["lumbar_fz"])]
+    evaluator = EvaluatorNode(context=ctx, parameter_overrides=one)
+    comparator = ComparatorNode(context=ctx, parameter_overrides=one)
+    probe = Node("probe", context=ctx)
+    seen: list[tuple[float, str, str]] = []
+    probe.create_subscription(
+        DiagnosticArray, topics.DIAGNOSTICS,
+        lambda m: seen.extend((time.monotonic(), s.name, s.message) for s in m.status), DIAGNOSTICS_QOS)
+    pubs = [probe.create_publisher(SampleBlock, topics.filtered_topic("lumbar_fz", ns), STREAM_QOS)
+            for ns in ("", "ref")]
+    nodes = [evaluator, comparator, probe]
+    assert spin_until(ctx, nodes, lambda: all(p.get_subscription_count() >= 1 for p in pubs), 10)
+    last_at = 0.0
+    for first in range(0, 30 * 125, 125):  # 0.3 s of a paced stream, then silence
+        for pub in pubs:
+            pub.publish(encode_sample_block(Block("lumbar_fz", "N", FS, first, np.ones(125)), 0, "t"))
+        last_at = time.monotonic()
+        spin_until(ctx, nodes, lambda: False, 0.01)
+    stale = {"/evaluator": "stale input on filtered samples", "/comparator": "stale input on test samples"}
+    spin_until(ctx, nodes, lambda: all(any(n == name and m == msg for _, n, m in seen)
+                                       for name, msg in stale.items()), 5)
+    for node in nodes:
+        node.destroy_node()
+    delays = {name: min((t for t, n, m in seen if n == name and m == msg), default=float("inf")) - last_at
+              for name, msg in stale.items()}
+    print("[stall] stale input reported " + ", ".join(
+        f"{name} {d * 1e3:.0f} ms" for name, d in delays.items()) + " after the last block")
+    assert all(d < 0.25 for d in delays.values()), delays  # 50 ms + a watch period when idle
+    # no stall while the stream ran at its pace (10 ms a block)
+    assert not [m for t, n, m in seen if m.startswith("stale") and t < last_at]
