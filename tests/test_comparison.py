@@ -112,9 +112,9 @@ def test_compare_bag_and_csv_give_the_same_numbers(design_run, tmp_path, capsys)
 
 def test_isomme_import_export_round_trip_is_lossless(isomme_folder, tmp_path, capsys):
     bag, back = tmp_path / "iso-bag", tmp_path / "iso-back"
-    assert run(capsys, "import", "isomme", isomme_folder, "--out", bag)[0] == 0
+    assert run(capsys, "import", "isomme", isomme_folder, "--out", bag, "--partial")[0] == 0
     assert run(capsys, "export", "isomme", bag, "--out", back)[0] == 0
-    original, again = read_isomme(isomme_folder), read_isomme(back)
+    original, again = read_isomme(isomme_folder, partial=True), read_isomme(back)
     a, b = original.channels[0], again.channels[0]
     assert a.code == b.code == "24NECKUP00P2MOZP"
     np.testing.assert_array_equal(a.values, b.values)

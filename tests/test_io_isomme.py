@@ -85,7 +85,7 @@ def test_fixture_extremes_match_readme(channel):
 
 def test_read_test_from_channel_folder_and_chn(isomme_folder, channel):
     for entry in (isomme_folder, isomme_folder / "test.CHN"):
-        test = read_isomme(entry)
+        test = read_isomme(entry, partial=True)
         assert test.name == "test"
         assert test.header == {}
         assert test.channel_list_header == {"Instrumentation standard": "SAEJ211, issued 1992",
@@ -100,7 +100,7 @@ def test_read_test_from_channel_folder_and_chn(isomme_folder, channel):
 
 
 def test_fixture_round_trip_is_lossless(isomme_folder, tmp_path):
-    test = read_isomme(isomme_folder)
+    test = read_isomme(isomme_folder, partial=True)
     chset, origins = to_channelset(test)
     assert list(chset.channels) == [CODE]  # not a catalogue channel: named by its code
     assert chset.units == {CODE: "Nm"} and origins[CODE].scale == 1.0
@@ -133,7 +133,7 @@ def test_fixture_round_trip_is_lossless(isomme_folder, tmp_path):
 
 
 def test_changed_data_updates_the_fields_that_describe_it(isomme_folder, tmp_path):
-    test = read_isomme(isomme_folder)
+    test = read_isomme(isomme_folder, partial=True)
     chset, origins = to_channelset(test)
     codes, headers = channel_origins_to_write_args(origins, chset.channels)
     doubled = ChannelSet(chset.fs, chset.t0, {CODE: 2.0 * chset.channels[CODE][::2]},
@@ -300,7 +300,7 @@ def test_test_folder_picks_up_mme_next_to_channel_folder(isomme_folder, tmp_path
     folder = _copy_fixture(isomme_folder, tmp_path)
     (tmp_path / "test.mme").write_text("Data format edition number  :1.6\nTitle :AK3T02SI\n")
     for entry in (tmp_path, tmp_path / "test.mme", folder, folder / "test.CHN"):
-        test = read_isomme(entry)
+        test = read_isomme(entry, partial=True)
         assert test.header == {"Data format edition number": "1.6", "Title": "AK3T02SI"}
         assert [c.code for c in test.channels] == [CODE]
 

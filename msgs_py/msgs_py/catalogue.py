@@ -73,6 +73,33 @@ _OPTIONAL = [
             "11HEAD0000H2ACYP", "ATD head centre of gravity, lateral (not on the drop rig)"),
 ]
 
+# The largest magnitude any sensor of a quantity can report, in the catalogue unit: values
+# beyond it are not physical (a garbled file, a wrong unit), and inputs holding them are refused.
+# Acceleration 100 000 g (the largest shock accelerometers; dummy head/chest/pelvis sensors
+# read ±2 000 g, and a stiff contact in a simulation can spike to tens of thousands);
+# force 1 MN (the largest crash load cells ~±500 kN; a seat rig's are ±22 kN); displacement
+# 10 m (a drop tower's whole travel).
+PHYSICAL_LIMITS: dict[str, float] = {"acceleration": 100_000 * G0, "force": 1.0e6,
+                                     "displacement": 10.0}
+
+
+def physical_range_problem(channel_id: str, values) -> str | None:
+    """Why ``values`` of a catalogue channel cannot be physical, or None (also for channels
+    outside the catalogue, whose quantity is unknown)."""
+    import numpy as np
+
+    entry = CATALOGUE.get(channel_id)
+    limit = PHYSICAL_LIMITS.get(entry.quantity) if entry is not None else None
+    values = np.asarray(values)
+    if limit is None or values.size == 0:
+        return None
+    k = int(np.argmax(np.abs(values)))
+    if not abs(values[k]) <= limit:
+        return (f"{float(values[k]):g} {entry.unit} at sample {k} is beyond any {entry.quantity} "
+                f"sensor's range (|value| <= {limit:g} {entry.unit})")
+    return None
+
+
 DROP_RIG_CHANNELS: tuple[str, ...] = tuple(c.id for c in _ENTRIES)
 CATALOGUE: dict[str, Channel] = {c.id: c for c in _ENTRIES + _OPTIONAL}
 CFC_CLASSES: tuple[int, ...] = (60, 180, 600, 1000)

@@ -25,10 +25,10 @@ from pathlib import Path
 
 import numpy as np
 
-from msgs_py.catalogue import CATALOGUE
+from msgs_py.catalogue import CATALOGUE, physical_range_problem
 from msgs_py.channelset import ChannelSet
 from rig_nodes.core.io.atomic import atomic_write_text, ensure_new_output
-from rig_nodes.core.io.inputs import read_input_bytes
+from rig_nodes.core.io.inputs import MAX_FIELD_CHARS, MAX_LINE_BYTES, read_input_bytes
 
 TIME_COLUMN = "time_s"
 UNIFORMITY_TOLERANCE = 1e-3  # of one sample interval
@@ -92,7 +92,7 @@ def _locate_parse_error(path: Path, lines: list[str], columns: list[str]) -> Csv
 
 
 def _read_lines(path: Path) -> list[str]:
-    raw = read_input_bytes(path, CsvFormatError, "a CSV file")
+    raw = read_input_bytes(path, CsvFormatError, "a CSV file", max_line_bytes=MAX_LINE_BYTES)
     try:
         text = raw.decode("utf-8-sig")
     except UnicodeDecodeError as err:
@@ -113,6 +113,9 @@ def _parse_header(path: Path, header: str,
         raise CsvFormatError(f"{path}: line 1: no channel columns after {TIME_COLUMN!r}")
     seen: set[str] = set()
     for number, name in enumerate(columns[1:], start=2):
+        if len(name) > MAX_FIELD_CHARS:
+            raise CsvFormatError(f"{path}: line 1: column {number} name is longer than "
+                                 f"{MAX_FIELD_CHARS} characters")
         if not name:
             raise CsvFormatError(f"{path}: line 1: column {number} has an empty name")
         if name in seen or name == TIME_COLUMN:
@@ -140,6 +143,12 @@ def read_channel_csv(path: str | os.PathLike[str],
     body = lines[1:]
     if len(body) < 2:
         raise CsvFormatError(f"{path}: needs at least 2 samples, got {len(body)}")
+    # a row can hold at most one field of MAX_FIELD_CHARS per column (and its comma)
+    row_limit = len(columns) * (MAX_FIELD_CHARS + 1)
+    long_row = next((i for i, line in enumerate(body) if len(line) > row_limit), None)
+    if long_row is not None:
+        raise CsvFormatError(f"{path}: line {long_row + 2}: longer than {row_limit} characters "
+                             f"({len(columns)} fields of at most {MAX_FIELD_CHARS})")
     # loadtxt would skip blank lines silently and shift every later line number.
     blank = next((i for i, line in enumerate(body) if not line.strip()), None)
     if blank is not None:
@@ -161,6 +170,10 @@ def read_channel_csv(path: str | os.PathLike[str],
         raise CsvFormatError(f"{path}: {err}") from None
     channels = {name: np.ascontiguousarray(table[:, i]) for i, name in enumerate(columns)
                 if i > 0}
+    for name, values in channels.items():
+        problem = physical_range_problem(name, values)
+        if problem:
+            raise CsvFormatError(f"{path}: column {name!r}: {problem}")
     units = {name: CATALOGUE[name].unit for name in channels if name in CATALOGUE}
     return ChannelSet(fs, t0, channels, units)
 

@@ -31,7 +31,7 @@ from pathlib import Path
 
 import numpy as np
 
-from msgs_py.catalogue import CATALOGUE, G0
+from msgs_py.catalogue import CATALOGUE, G0, physical_range_problem
 from msgs_py.channelset import ChannelSet
 from rig_nodes.core.io.atomic import atomic_directory
 from rig_nodes.core.io.csv_io import snap_sample_rate
@@ -355,12 +355,14 @@ def _channel_list(header: Header) -> tuple[Header, dict[int, str]]:
     return rest, listed
 
 
-def read_isomme(path: str | os.PathLike[str]) -> IsoMmeTest:
+def read_isomme(path: str | os.PathLike[str], partial: bool = False) -> IsoMmeTest:
     """Read an ISO-MME test from a test folder, its ``.mme``, its ``Channel`` folder or ``.chn``.
 
     Every channel file ``<test>.NNN`` present in the Channel folder is read; its own header is
-    authoritative for its code.  Channels listed in the ``.chn`` but absent, and list entries
-    that disagree with the file's code, are reported in ``warnings`` rather than refused.
+    authoritative for its code.  A channel listed in the ``.chn`` whose file is absent is an
+    IsoMmeError naming them (a test is not imported silently without some of its channels),
+    or, with ``partial``, a warning naming them.  List entries that disagree with the file's
+    code are reported in ``warnings``.
     """
     path = Path(path)
     mme, channel_folder, chn = _locate(path)
@@ -383,11 +385,17 @@ def read_isomme(path: str | os.PathLike[str]) -> IsoMmeTest:
         if listed_code is not None and listed_code != channel.code:
             warnings.append(f"{chn.name} lists channel {channel.number:03d} as {listed_code} "
                             f"but its file holds {channel.code}")
-    missing = sorted(set(listed) - present)
-    if missing:
-        warnings.append(f"{len(missing)} of {len(listed)} listed channel files are missing")
     if not channels:
         raise IsoMmeError(f"{channel_folder}: no channel files {chn.stem}.NNN")
+    missing = sorted(set(listed) - present)
+    if missing:
+        names = ", ".join(f"{chn.stem}.{n:03d} ({listed[n]})" for n in missing[:10])
+        more = f" and {len(missing) - 10} more" if len(missing) > 10 else ""
+        text = (f"{len(missing)} of {len(listed)} listed channel files are missing: "
+                f"{names}{more}")
+        if not partial:
+            raise IsoMmeError(f"{chn}: {text} (--partial imports the others)")
+        warnings.append(text)
     return IsoMmeTest(name=name, header=test_header, channel_list_header=chn_header,
                       channel_list=listed, channels=channels, warnings=tuple(warnings))
 
@@ -471,6 +479,9 @@ def to_channelsets(test: IsoMmeTest, catalogue_codes: Mapping[str, str] | None =
                                   f"{CATALOGUE[name].unit}")
         key = (channel.fs, channel.t0, channel.values.size)
         values = channel.values * scale if scale != 1.0 else channel.values.copy()
+        problem = physical_range_problem(name, values) if si else None
+        if problem:
+            raise IsoMmeError(f"channel {channel.number:03d} ({channel.code}) as {name}: {problem}")
         groups.setdefault(key, {})[name] = values
         if unit is not None:
             units.setdefault(key, {})[name] = unit

@@ -57,8 +57,8 @@ def import_csv(src: Path, out: Path) -> Path:
 
 
 
-def import_isomme(src: Path, out: Path) -> Path:
-    test = read_isomme(src)
+def import_isomme(src: Path, out: Path, partial: bool = False) -> Path:
+    test = read_isomme(src, partial=partial)
     groups, origins = to_channelsets(test)
     if len(groups) != 1:
         rates = sorted({g.fs for g in groups})
