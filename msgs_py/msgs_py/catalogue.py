@@ -10,6 +10,7 @@ Conventions (all channels, all topics and files):
 """
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 
 G0 = 9.80665  # standard gravity, m/s^2
@@ -100,9 +101,48 @@ def physical_range_problem(channel_id: str, values) -> str | None:
     return None
 
 
-DROP_RIG_CHANNELS: tuple[str, ...] = tuple(c.id for c in _ENTRIES)
-CATALOGUE: dict[str, Channel] = {c.id: c for c in _ENTRIES + _OPTIONAL}
 CFC_CLASSES: tuple[int, ...] = (60, 180, 600, 1000)
+UNITS = {"acceleration": "m/s^2", "force": "N", "displacement": "m"}
+# A lab's catalogue extension: a YAML file ``channels: [{id, quantity, unit, default_cfc,
+# iso_code, sign, meaning}, ...]`` named by this variable adds channels every node, the
+# simulator's ``extra_channels`` and the file readers then carry like the catalogue's own.
+EXTENSION_ENV = "RIGTWIN_CATALOGUE_EXTENSION"
+_SIGNS = {"acceleration": ACCEL_SIGN, "force": FORCE_SIGN, "displacement": STROKE_SIGN}
+
+
+def load_extension(path: str) -> list[Channel]:
+    """The channels of a catalogue extension file; ValueError (one line) for a bad entry."""
+    import re
+    from pathlib import Path
+
+    import yaml
+
+    try:
+        data = yaml.safe_load(Path(path).read_text()) or {}
+    except (OSError, yaml.YAMLError) as err:
+        raise ValueError(f"{EXTENSION_ENV} {path}: {str(err).splitlines()[0]}") from None
+    out = []
+    for k, e in enumerate(data.get("channels") or []):
+        where = f"{EXTENSION_ENV} {path}: channel {k + 1}"
+        if not isinstance(e, dict) or not re.fullmatch(r"[a-z][a-z0-9_]{0,63}", str(e.get("id", ""))):
+            raise ValueError(f"{where}: needs an id of lower-case letters, digits and _")
+        quantity = e.get("quantity")
+        if quantity not in UNITS or e.get("unit", UNITS.get(quantity)) != UNITS.get(quantity):
+            raise ValueError(f"{where} ({e['id']}): quantity must be one of {sorted(UNITS)} in its SI unit")
+        if e["id"] in _BASE_IDS or any(c.id == e["id"] for c in out):
+            raise ValueError(f"{where}: {e['id']} is defined already")
+        cfc = int(e.get("default_cfc", 180))
+        if cfc not in CFC_CLASSES:
+            raise ValueError(f"{where} ({e['id']}): default_cfc must be one of {CFC_CLASSES}")
+        out.append(Channel(e["id"], quantity, UNITS[quantity], str(e.get("sign", _SIGNS[quantity])),
+                           cfc, str(e.get("iso_code", "")), str(e.get("meaning", "lab channel"))))
+    return out
+
+
+_BASE_IDS = {c.id for c in _ENTRIES + _OPTIONAL}
+DROP_RIG_CHANNELS: tuple[str, ...] = tuple(c.id for c in _ENTRIES)
+CATALOGUE: dict[str, Channel] = {c.id: c for c in _ENTRIES + _OPTIONAL + (
+    load_extension(os.environ[EXTENSION_ENV]) if os.environ.get(EXTENSION_ENV) else [])}
 
 
 def channel(channel_id: str) -> Channel:

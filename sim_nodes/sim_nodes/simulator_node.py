@@ -14,6 +14,7 @@ from rigtwin_interfaces.msg import TestEvent
 
 from msgs_py import topics
 from msgs_py.blocks import block_size_for, iter_blocks
+from msgs_py.catalogue import CATALOGUE
 from msgs_py.messages import test_event
 from msgs_py.ros.messages import live
 from msgs_py.ros.runtime import LATCHED_QOS, run_node, stop_soon
@@ -49,6 +50,9 @@ class SimulatorNode(Node):
         p("unpaced_speed", 0.0, ParameterDescriptor(
             description="when unpaced: at most this many times real time (0: no limit)"))
         p("exit_when_done", True, ParameterDescriptor(description="stop the node after END"))
+        p("extra_channels", [""], ParameterDescriptor(
+            description="more sensors, 'new_id=source_id': channel new_id (of the catalogue or "
+                        "its extension file) reads what source_id reads"))
         g = lambda name: self.get_parameter(name).value  # noqa: E731
 
         overrides = [s for s in g("overrides") if s]
@@ -57,6 +61,12 @@ class SimulatorNode(Node):
         self.scenario = load_scenario(g("scenario"), overrides)
         self.result = simulate(self.scenario, seed=int(g("seed")))
         chset = self.result.channels
+        for item in (s for s in g("extra_channels") if s):
+            new, _, source = item.partition("=")
+            if new not in CATALOGUE or source not in chset.channels:
+                raise ValueError(f"parameter extra_channels: {item!r} is not <catalogue id>=<channel>")
+            chset.channels[new] = chset.channels[source].copy()
+            chset.units[new] = CATALOGUE[new].unit
         self.test_id = g("test_id") or f"{self.scenario.name}-{time.strftime('%Y%m%dT%H%M%S')}"
         self.ns = g("namespace")
         self.paced = bool(g("paced"))
