@@ -50,3 +50,19 @@ def conventions_from(args: argparse.Namespace):
 def said_conventions(args: argparse.Namespace) -> bool:
     """Whether any convention option was given (a channel CSV takes none)."""
     return bool(args.convention or args.accel_zeroed or args.polarity)
+EXIT_INCOMPLETE = 3  # the data judged are incomplete (no END, short streams, gaps)
+
+
+def add_incomplete_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--allow-incomplete", action="store_true",
+                   help=f"exit 0 even when the data are incomplete (otherwise exit {EXIT_INCOMPLETE})")
+
+
+def incomplete_exit(problems: dict[str, list[str]], allow: bool) -> int:
+    """One stderr line per incomplete input; the exit code a verb returns for them."""
+    import sys
+
+    for label, why in problems.items():
+        if why:
+            print(f"rigtwin: incomplete: {label}: {'; '.join(why)}", file=sys.stderr)
+    return EXIT_INCOMPLETE if any(problems.values()) and not allow else 0

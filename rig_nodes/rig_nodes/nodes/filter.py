@@ -7,6 +7,8 @@ arrive aligned run as one stacked filter. The END event flushes the tails.
 """
 from __future__ import annotations
 
+import time
+
 import numpy as np
 from rclpy.node import Node
 from rigtwin_interfaces.msg import TestEvent
@@ -95,6 +97,9 @@ class CfcFilterNode(Node):
         self.subs = subscribe_stream(self, "raw", ns, channels, self.on_blocks)
         self.create_subscription(TestEvent, topics.events_topic(ns), self.on_event, LATCHED_QOS)
         self.progress = StreamProgress(channels)
+        self._last_block_at = time.monotonic()
+        self._reported = False
+        self.create_timer(0.25, self._check_end)
         warm_up()
 
     def _on_parameters(self, changed: dict) -> None:
@@ -114,6 +119,7 @@ class CfcFilterNode(Node):
         if self.progress.begin(test_id):
             self.streams.clear()
             self._apply_settings()
+            self._reported = False
 
     def _aligned_groups(self, blocks: list[Block]) -> list[list[Block]]:
         """The blocks grouped by CFC class, first index and length, in arrival order: each
@@ -129,17 +135,24 @@ class CfcFilterNode(Node):
         out: list[Block] = []
         for group in self._aligned_groups(blocks):
             key = tuple(b.channel_id for b in group)
+            # the filter state cannot bridge missing samples: report, and continue the stream;
+            # samples it has filtered before (history sent again) are not filtered twice
+            extended = 0
+            for cid in key:
+                accepted = self.progress.accept(cid, group[0].first_index, group[0].data.size)
+                if accepted.gap is not None:
+                    self.gaps.report(accepted.gap, topics.raw_topic(cid))
+                extended = accepted.extended
+            self._last_block_at = time.monotonic()
+            if not extended:
+                continue
             stream = self.streams.get(key)
             if stream is None:
                 stream = self.streams[key] = _Stream(group, self.classes[key[0]], self.variant)
+                stream.next_out = group[0].first_index + group[0].data.size - extended
             stream.test_id = test_id
-            # the filter state cannot bridge missing samples: report, and continue the stream
-            for cid in key:
-                gap = self.progress.advance(cid, group[0].first_index, group[0].data.size)
-                if gap is not None:
-                    self.gaps.report(gap, topics.raw_topic(cid))
             data = group[0].data if len(group) == 1 else np.stack([b.data for b in group])
-            out += stream.output(stream.filter.push(data))
+            out += stream.output(stream.filter.push(data[..., data.shape[-1] - extended:]))
         self.out.publish(out, stamp_ns, test_id)
         self._flush_complete(stamp_ns)
 
@@ -150,7 +163,20 @@ class CfcFilterNode(Node):
         if event_name(msg) != "end":
             return
         self.progress.end(msg.sample_index)
+        self.progress.test_id = msg.test_id
         self._flush_complete(msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec)
+
+    INPUT_GIVE_UP_S = 1.0
+
+    def _check_end(self) -> None:
+        """Once END is known: report the test's raw input as complete, or, when it stays
+        short of END for INPUT_GIVE_UP_S, the samples it lost (also those missing at the end)."""
+        p = self.progress
+        if self._reported or p.end_index is None or not p.next_index:
+            return
+        if p.ended or time.monotonic() - self._last_block_at > self.INPUT_GIVE_UP_S:
+            self._reported = True
+            self.gaps.report_status(f"raw samples of {p.test_id or 'the test'}", p.status())
 
     def _flush_complete(self, stamp_ns: int) -> None:
         done = [key for key in self.streams if all(map(self.progress.reached_end, key))]

@@ -27,6 +27,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                         "without waveform timing (as DIAdem often writes them)")
     p.add_argument("--unit", action="append", default=[], metavar="NAME=UNIT",
                    help="tdms/mdf: the unit of DAQ channel NAME when the file lacks or misstates it")
+    p.add_argument("--partial", action="store_true",
+                   help="ISO-MME: import a test whose channel list names files that are missing "
+                        "(a warning naming them instead of an error)")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -36,13 +39,15 @@ def run(args: argparse.Namespace) -> int:
     said = conventions_from(args)
     if args.format in ("csv", "isomme") and (args.channel_map or args.unit or args.time_channel):
         raise ValueError(f"--map, --unit and --time-channel are for DAQ files, not {args.format}")
+    if args.partial and args.format != "isomme":
+        raise ValueError("--partial is for ISO-MME tests")
     if args.format == "csv":
         if said_conventions(args):
             raise ValueError("a channel CSV is rigtwin's own format (catalogue convention); "
                              "--convention, --accel-zeroed and --polarity do not apply")
         path = import_csv(args.source, args.out)
     elif args.format == "isomme":
-        path = import_isomme(args.source, args.out, said)
+        path = import_isomme(args.source, args.out, said, partial=args.partial)
     else:
         path = import_daq(args.format, args.source, args.out, said,
                           channel_map=parse_assignments(args.channel_map, "--map"),

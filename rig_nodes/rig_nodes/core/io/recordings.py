@@ -40,6 +40,12 @@ class Recording:
     channels: ChannelSet
     events: dict[str, float] = field(default_factory=dict)
     criteria: list[dict] = field(default_factory=list)
+    problems: list[str] = field(default_factory=list)  # why it is incomplete; empty: complete
+    status: dict = field(default_factory=dict)  # per stage: StreamStatus.as_dict()
+
+    @property
+    def complete(self) -> bool:
+        return not self.problems
 
 
 def is_bag(path: Path) -> bool:
@@ -53,7 +59,8 @@ def load_recording(path: Path, prefer: str = "filtered") -> Recording:
     if is_bag(path):
         contents = read_bag(path)
         return Recording(contents.test_id or path.stem, contents.channels(prefer),
-                         contents.events, contents.criteria)
+                         contents.events, contents.criteria, contents.problems(),
+                         {stage: st.as_dict() for stage, st in contents.status.items()})
     if path.suffix.lower() == ".csv":
         return Recording(path.stem, read_channel_csv(path))
     raise ValueError(f"{path}: not a bag (folder with metadata.yaml, .mcap, .db3) or a .csv file")
@@ -97,11 +104,12 @@ def _write_imported(out: Path, chset: ChannelSet, codes: Mapping[str, str], said
                                              "rigtwin.source": source})
 
 
-def import_isomme(src: Path, out: Path, said: Conventions | None = None) -> Path:
+def import_isomme(src: Path, out: Path, said: Conventions | None = None, partial: bool = False) -> Path:
     """An ISO-MME test into a bag, each channel mapped from ``said.convention`` (SAE J211 by
-    default) into the catalogue's by its channel code."""
+    default) into the catalogue's by its channel code. ``partial``: a test whose channel list
+    names missing files imports what is there, with a warning (else an error naming them)."""
     said = said or Conventions()
-    test = read_isomme(src)
+    test = read_isomme(src, partial=partial)
     chset, origins = to_channelset(test)
     meta = {"test_name": test.name, "test_header": test.header,
             "channel_list_header": test.channel_list_header,
