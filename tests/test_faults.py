@@ -297,3 +297,34 @@ def test_a_stalled_stream_is_reported_stale_within_100_ms(rclpy_context):
     assert all(d < 0.25 for d in delays.values()), delays  # 50 ms + a watch period when idle
     # no stall while the stream ran at its pace (10 ms a block)
     assert not [m for t, n, m in seen if m.startswith("stale") and t < last_at]
+
+
+def test_the_simulator_waits_for_announced_consumers_and_names_a_missing_one(rclpy_context):
+    """Consumers announce themselves (rig/consumers) before ARMED; the simulator starts once
+    each is matched, or after its time-out naming who is missing."""
+    from rclpy.parameter import Parameter
+
+    from msgs_py.ros.runtime import announce
+    from rig_nodes.nodes.evaluator import EvaluatorNode
+    from sim_nodes.simulator_node import SimulatorNode
+
+    ctx = rclpy_context
+    sim_params = [Parameter("paced", value=False), Parameter("exit_when_done", value=False),
+                  Parameter("announce_window", value=0.3), Parameter("wait_timeout", value=2.0),
+                  Parameter("overrides", value=["record.duration_s=0.02"])]
+    evaluator = EvaluatorNode(context=ctx)
+    sim = SimulatorNode(context=ctx, parameter_overrides=sim_params)
+    t = time.monotonic()
+    assert spin_until(ctx, [evaluator, sim], lambda: sim._t_start is not None, 10)
+    assert "/evaluator" in sim.announced and sim.missing_consumers == []
+    assert time.monotonic() - t < 2.0  # matched before the time-out
+    for node in (evaluator, sim):
+        node.destroy_node()
+    ghost = Node("ghost", context=ctx)
+    announce(ghost, "", "raw")  # announced, but it never subscribes
+    sim = SimulatorNode(context=ctx, parameter_overrides=sim_params)
+    t = time.monotonic()
+    assert spin_until(ctx, [ghost, sim], lambda: sim._t_start is not None, 10)
+    assert time.monotonic() - t >= 2.0 and sim.missing_consumers == ["/ghost"]
+    for node in (ghost, sim):
+        node.destroy_node()

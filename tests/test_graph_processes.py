@@ -46,7 +46,7 @@ def test_demo_as_processes_loses_no_sample(tmp_path, transport):
     assert proc.returncode == 0, proc.stderr
     assert "Injury criteria" in proc.stdout and "lumbar_compression_peak" in proc.stdout
     report = json.loads((out / "report.json").read_text())
-    assert report["lost_samples"] == 0
+    assert report["lost_samples"] == 0 and report["complete"] is True, report["problems"]
     assert report["criteria_final"] is True
     assert {c["name"] for c in report["criteria"]} >= {"lumbar_compression_peak", "dri", "hic15"}
     for png in report["plots"]:

@@ -43,6 +43,11 @@ def events_topic(namespace: str = "") -> str:
     return join_namespace(namespace, EVENTS)
 
 
+def consumers_topic(namespace: str = "") -> str:
+    """Where consumers announce themselves (latched) before a test: the simulator waits for them."""
+    return join_namespace(namespace, "rig/consumers")
+
+
 def criteria_topic(namespace: str = "") -> str:
     return join_namespace(namespace, CRITERIA)
 

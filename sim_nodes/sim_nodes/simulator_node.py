@@ -11,13 +11,14 @@ import time
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.node import Node
 from rigtwin_interfaces.msg import TestEvent
+from std_msgs.msg import String
 
 from msgs_py import topics
 from msgs_py.blocks import block_size_for, iter_blocks
 from msgs_py.catalogue import CATALOGUE
 from msgs_py.messages import test_event
 from msgs_py.ros.messages import live
-from msgs_py.ros.runtime import LATCHED_QOS, run_node, stop_soon
+from msgs_py.ros.runtime import LATCHED_QOS, node_names, run_node, stop_soon
 from msgs_py.ros.streams import StreamPublisher, stream_topics
 from sim_nodes.solver import load_scenario, simulate
 
@@ -46,6 +47,9 @@ class SimulatorNode(Node):
         p("wait_for_event_subscribers", 0, ParameterDescriptor(
             description="... and the events topic this many matched subscriptions"))
         p("wait_timeout", 30.0, ParameterDescriptor(description="s to wait for subscribers"))
+        p("announce_window", 1.0, ParameterDescriptor(
+            description="s to collect the consumers' announcements (rig/consumers) before "
+                        "waiting until each is matched (0: do not wait for announced consumers)"))
         p("start_delay", 0.0, ParameterDescriptor(description="s to wait after matching"))
         p("unpaced_speed", 0.0, ParameterDescriptor(
             description="when unpaced: at most this many times real time (0: no limit)"))
@@ -78,6 +82,12 @@ class SimulatorNode(Node):
         self._filtered_topics = stream_topics("filtered", self.ns, chset.channels,
                                               self.streams.transport)
         self.event_pub = self.create_publisher(TestEvent, topics.events_topic(self.ns), LATCHED_QOS)
+        self.announced: dict[str, str] = {}  # consumer node -> what it takes
+        self.missing_consumers: list[str] = []
+        self._announce_until = time.monotonic() + float(g("announce_window"))
+        self._wait_announced = float(g("announce_window")) > 0
+        self.create_subscription(String, topics.consumers_topic(self.ns), self._on_announce,
+                                 LATCHED_QOS)
         self._blocks = iter_blocks(chset, self.block_size)
         self._pending = None
         self._wait = (int(g("wait_for_subscribers")), int(g("wait_for_filtered_subscribers")),
@@ -98,7 +108,32 @@ class SimulatorNode(Node):
         self._timer = self.create_timer(0.001, self._tick)
 
     # -- the test, step by step ------------------------------------------------------------
+    def _on_announce(self, msg: String) -> None:
+        name, _, role = msg.data.partition(" ")
+        self.announced[name] = role
+
+    def _unmatched_consumers(self) -> list[str]:
+        """Announced consumers whose subscriptions this node's writers have not matched yet."""
+        if time.monotonic() < self._announce_until:
+            return ["(announcements still being collected)"]
+        pubs = [self.event_pub, *self.streams.publishers]
+        missing = set()
+        for pub in pubs:
+            infos = self.get_subscriptions_info_by_topic(pub.topic_name)
+            present = node_names(infos)
+            for name, role in self.announced.items():
+                wants = pub is self.event_pub or role in ("all", "raw")
+                if wants and name not in present:
+                    missing.add(name)
+            if pub.get_subscription_count() < len(infos):  # discovered, not matched yet
+                missing.update(node_names(infos) & set(self.announced))
+        return sorted(missing)
+
     def _subscribers_ready(self) -> bool:
+        if self._wait_announced:
+            self.missing_consumers = self._unmatched_consumers()
+            if self.missing_consumers:
+                return False
         raw_n, filtered_n, events_n = self._wait
         if self.event_pub.get_subscription_count() < events_n:
             return False
@@ -117,8 +152,12 @@ class SimulatorNode(Node):
         if self._t_start is None:
             if not self._subscribers_ready():
                 if time.monotonic() > self._wait_deadline:
-                    self.get_logger().error("subscribers did not appear in time; starting anyway")
+                    missing = [m for m in self.missing_consumers if not m.startswith("(")]
+                    self.get_logger().error(
+                        "subscribers did not appear in time; starting anyway"
+                        + (f" without {', '.join(missing)} (announced, not matched)" if missing else ""))
                     self._wait = (0, 0, 0)
+                    self._wait_announced = False
                 return
             if self._start_delay > 0:
                 time.sleep(self._start_delay)

@@ -78,6 +78,23 @@ class GapReporter:
             self._pub.publish(array)
 
 
+def announce(node: Node, namespace: str, role: str) -> None:
+    """Say on rig/consumers (latched) that ``node`` takes the test's streams (``role``: what it
+    takes): the simulator waits until every announced consumer is matched before ARMED, also
+    across hosts, where discovery takes longer than on one."""
+    from std_msgs.msg import String
+
+    pub = node.create_publisher(String, topics.consumers_topic(namespace), LATCHED_QOS)
+    pub.publish(String(data=f"{node.get_fully_qualified_name()} {role}"))
+    node.rigtwin_announcement = pub  # lives as long as the node
+
+
+def node_names(infos) -> set[str]:
+    """Fully qualified node names of endpoint infos (get_subscriptions_info_by_topic)."""
+    return {("" if i.node_namespace == "/" else i.node_namespace.rstrip("/")) + "/" + i.node_name
+            for i in infos}
+
+
 def stop_soon(node: Node, delay_s: float = 0.2, ack_timeout_s: float = 10.0,
               required: dict[str, int] | None = None) -> None:
     """Have ``run_node`` stop ``node`` once its subscribers hold everything it published.

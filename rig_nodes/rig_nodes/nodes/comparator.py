@@ -17,7 +17,7 @@ from msgs_py.catalogue import DROP_RIG_CHANNELS
 from msgs_py.channelset import ChannelSet
 from msgs_py.messages import Completeness, comparison_report, event_name
 from msgs_py.ros.messages import live
-from msgs_py.ros.runtime import LATCHED_QOS, GapReporter, run_node, stop_soon
+from msgs_py.ros.runtime import LATCHED_QOS, GapReporter, announce, run_node, stop_soon
 from msgs_py.ros.streams import subscribe_stream
 from rig_nodes.core.compare.sets import SetComparison, channel_score_fields, compare_sets
 
@@ -82,6 +82,7 @@ class ComparatorNode(Node):
                                      lambda m, s=side: self.on_event(s, m), LATCHED_QOS)
         self.create_timer(float(g("report_period")), self.on_timer)
         self.create_timer(min(0.01, stale_after / 4), self.on_watch)
+        announce(self, g("namespace"), stage)
         self.changed = False
         self.both_ended_at: float | None = None
         self.final_result: dict | None = None

@@ -14,7 +14,7 @@ from msgs_py.blocks import Block
 from msgs_py.catalogue import DROP_RIG_CHANNELS, check_channels
 from msgs_py.messages import Completeness, criteria_report, event_name
 from msgs_py.ros.messages import live
-from msgs_py.ros.runtime import LATCHED_QOS, GapReporter, run_node, stop_soon
+from msgs_py.ros.runtime import LATCHED_QOS, GapReporter, announce, run_node, stop_soon
 from msgs_py.ros.streams import subscribe_stream
 from rig_nodes.core.criteria import evaluate
 from rig_nodes.report.json_report import criteria_dicts, judged, overall_verdict, write_json
@@ -48,6 +48,7 @@ class EvaluatorNode(Node):
         self.pub = self.create_publisher(CriteriaReport, topics.criteria_topic(ns), LATCHED_QOS)
         subscribe_stream(self, source, ns, channels, self.on_blocks)
         self.create_subscription(TestEvent, topics.events_topic(ns), self.on_event, LATCHED_QOS)
+        announce(self, ns, source)
         self.create_timer(float(g("report_period")), self.on_timer)
         self.liveness = Liveness(float(g("stale_after")))
         self.create_timer(min(0.01, self.liveness.stale_after_s / 4), self.on_watch)

@@ -19,7 +19,7 @@ from msgs_py.assembly import StreamProgress
 from msgs_py.blocks import FILTER_TYPES, FILTER_VARIANTS, Block
 from msgs_py.catalogue import CATALOGUE, CFC_CLASSES, DROP_RIG_CHANNELS, check_channels
 from msgs_py.messages import event_name
-from msgs_py.ros.runtime import LATCHED_QOS, GapReporter, run_node
+from msgs_py.ros.runtime import LATCHED_QOS, GapReporter, announce, run_node
 from msgs_py.ros.streams import StreamPublisher, subscribe_stream
 from rig_nodes.core.cfc import StreamingCfcFilter, warm_up
 
@@ -94,6 +94,7 @@ class CfcFilterNode(Node):
                                    self.get_parameter("transport").value)
         self.subs = subscribe_stream(self, "raw", ns, channels, self.on_blocks)
         self.create_subscription(TestEvent, topics.events_topic(ns), self.on_event, LATCHED_QOS)
+        announce(self, ns, "raw")
         self.progress = StreamProgress(channels)
         self._last_block_at = time.monotonic()
         self._reported = False

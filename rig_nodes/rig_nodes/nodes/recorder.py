@@ -25,7 +25,7 @@ from msgs_py.bags import COMPLETE_KEY, INCOMPLETE_REASON_KEY, BagWriter
 from msgs_py.catalogue import DROP_RIG_CHANNELS
 from msgs_py.cdr import decode_blocks, encode_sample_block, encode_sample_frame
 from msgs_py.messages import event_name
-from msgs_py.ros.runtime import DIAGNOSTICS_QOS, LATCHED_QOS, STREAM_QOS, GapReporter, run_node
+from msgs_py.ros.runtime import DIAGNOSTICS_QOS, LATCHED_QOS, STREAM_QOS, GapReporter, announce, run_node
 
 
 class RecorderNode(Node):
@@ -93,6 +93,8 @@ class RecorderNode(Node):
                                      lambda m: self._on_report("comparison", m), LATCHED_QOS)
         self._record(topics.DIAGNOSTICS, DiagnosticArray, interfaces.DIAGNOSTIC_ARRAY,
                      DIAGNOSTICS_QOS)
+        for ns in g("namespaces"):
+            announce(self, ns, "all")
 
     def _record(self, topic: str, msg_cls, msgtype: str, qos,
                 progress: StreamProgress | None = None) -> None:

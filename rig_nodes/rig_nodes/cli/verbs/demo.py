@@ -85,11 +85,13 @@ def run_demo(out: Path, paced: bool = True, timeout: float = 120.0,
         missing = [c for c in DROP_RIG_CHANNELS if c not in filtered.channels]
         if missing:
             raise RuntimeError(f"channels missing from the recording: {', '.join(missing)}")
-        lost = sum(g.missing for g in contents.gaps if g.missing > 0)
+        # every sample missing from either stage: in holes, at the start and short of END
+        lost = sum(st.lost_samples for st in contents.status.values())
         figures = drop_figures(filtered).to_dict()
         plots = plot_channels(filtered, tmp, f"{SCENARIO} (twin, CFC 180)")
         report = {"test_id": contents.test_id, "scenario": SCENARIO, "domain_id": graph.domain_id,
                   "paced": paced, "transport": transport, "wall_s": wall, "lost_samples": lost,
+                  "complete": contents.complete, "problems": contents.problems(),
                   "criteria_final": contents.criteria_final, "criteria": contents.criteria,
                   "drop_figures": figures, "topics": contents.topics,
                   "plots": [p.name for p in plots]}
