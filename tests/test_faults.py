@@ -214,6 +214,8 @@ def test_a_killed_recorder_leaves_a_recoverable_bag(tmp_path, ros_domain, rclpy_
         read_bag(bag)
     result = _rigtwin("bag", "recover", bag, "--json")
     assert result.returncode == 0, result.stderr
+    again = _rigtwin("bag", "recover", bag)  # a bag that opens is left as it is
+    assert again.returncode == 2 and "nothing to recover" in again.stderr
     contents = read_bag(bag)
     kept_s = contents.raw.n_samples / contents.raw.fs
     print(f"[killed recorder] recovered {kept_s:.3f} s of raw samples "

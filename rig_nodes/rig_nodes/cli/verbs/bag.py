@@ -18,8 +18,14 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from msgs_py.bags import read_bag, recover_bag
+    from msgs_py.bags import BagError, read_bag, recover_bag
 
+    try:
+        read_bag(args.bag)
+    except BagError:
+        pass  # damaged, as expected: recover it
+    else:
+        raise ValueError(f"{args.bag}: the bag opens as it is; nothing to recover")
     result = recover_bag(args.bag)
     contents = read_bag(result.path)  # it opens again: the proof that the recovery worked
     summary = {"bag": str(result.path), "messages": result.messages,
