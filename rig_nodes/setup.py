@@ -1,3 +1,5 @@
+from glob import glob
+
 from setuptools import find_packages, setup
 
 package_name = "rig_nodes"
@@ -9,6 +11,8 @@ setup(
     data_files=[
         ("share/ament_index/resource_index/packages", [f"resource/{package_name}"]),
         (f"share/{package_name}", ["package.xml"]),
+        (f"share/{package_name}/launch", glob("launch/*.launch.py")),
+        (f"share/{package_name}/foxglove", glob("foxglove/*.json")),
     ],
     install_requires=["setuptools"],
     zip_safe=False,
@@ -21,6 +25,7 @@ setup(
             "recorder = rig_nodes.nodes.recorder:main",
             "player = rig_nodes.nodes.player:main",
             "comparator = rig_nodes.nodes.comparator:main",
+            "foxglove_view = rig_nodes.nodes.foxglove_view:main",
             "rigtwin = rig_nodes.cli.main:main",
         ],
     },

@@ -41,7 +41,7 @@ fi
 # Rebuild the workspace when any package source changed since the last build.
 stamp="$root/ros_ws/install/.rigtwin-build-stamp"
 sources=$(find -L ros_ws/src -path '*/__pycache__' -prune -o -type f \
-  \( -name '*.py' -o -name '*.msg' -o -name '*.yaml' -o -name '*.xml' -o -name '*.txt' -o -name '*.cfg' \) -print \
+  \( -name '*.py' -o -name '*.msg' -o -name '*.yaml' -o -name '*.xml' -o -name '*.txt' -o -name '*.cfg' -o -name '*.json' \) -print \
   | LC_ALL=C sort)
 src_hash=$(cat $sources | sha256sum | cut -c1-16)
 if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$src_hash" ]; then

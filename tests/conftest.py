@@ -48,3 +48,71 @@ SHORT_TEST_OVERRIDES = ["record.duration_s=0.1"]
 @pytest.fixture(scope="session")
 def short_test() -> list[str]:
     return list(SHORT_TEST_OVERRIDES)
+
+
+# The upstream ros2cli / launch wheels (Jazzy), the real client of the nodes in tests: found
+# through RIGTWIN_ROS2CLI_WHEELS or in ../shared/ros2-cli beside the repository (a user's clone
+# has neither: those tests skip).
+ROS2CLI_WHEELS_ENV = "RIGTWIN_ROS2CLI_WHEELS"
+
+
+class Ros2Cli:
+    """`ros2 ...` as a user's shell runs it: the upstream ros2cli on top of the sourced env."""
+
+    def __init__(self, target: Path) -> None:
+        self.target = target
+
+    def env(self) -> dict[str, str]:
+        env = dict(os.environ)
+        env["PYTHONPATH"] = f"{self.target}{os.pathsep}{env.get('PYTHONPATH', '')}"
+        env["AMENT_PREFIX_PATH"] = f"{self.target}{os.pathsep}{env.get('AMENT_PREFIX_PATH', '')}"
+        env["PYTHONUNBUFFERED"] = "1"
+        return env
+
+    def command(self, *args: str) -> list[str]:
+        import sys
+
+        return [sys.executable, "-c", "import sys; from ros2cli.cli import main; sys.exit(main())",
+                *args]
+
+    def run(self, *args: str, timeout: float = 60):
+        import subprocess
+
+        return subprocess.run(self.command(*args), env=self.env(), capture_output=True, text=True,
+                              timeout=timeout)
+
+    def popen(self, *args: str, **kw):
+        import subprocess
+
+        return subprocess.Popen(self.command(*args), env=self.env(), text=True, **kw)
+
+
+@pytest.fixture(scope="session")
+def ros2cli() -> Ros2Cli:
+    """The wheels installed (pip --no-deps) into a cache folder keyed by their names; their
+    registry dependencies (osrf-pycommon, psutil, argcomplete) are pinned in requirements.lock."""
+    import hashlib
+    import subprocess
+    import sys
+
+    repo = Path(__file__).resolve().parents[1]
+    source = Path(os.environ.get(ROS2CLI_WHEELS_ENV, repo.parent / "shared" / "ros2-cli"))
+    wheels = sorted(source.glob("*.whl"))
+    if not wheels:
+        pytest.skip(f"the upstream ros2cli/launch wheels are not here ({source}; set "
+                    f"{ROS2CLI_WHEELS_ENV} to their folder)")
+    key = hashlib.sha256("\n".join(w.name for w in wheels).encode()).hexdigest()[:12]
+    cache = Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "rigtwin-tests"
+    target = cache / f"ros2cli-{key}"
+    if not (target / ".installed").exists():
+        tmp = cache / f".ros2cli-{key}-{os.getpid()}"
+        subprocess.run([sys.executable, "-m", "pip", "install", "--quiet", "--no-deps",
+                        "--disable-pip-version-check", "--target", str(tmp), *map(str, wheels)],
+                       check=True, capture_output=True, timeout=300)
+        (tmp / ".installed").touch()
+        if not (target / ".installed").exists():
+            import shutil
+
+            shutil.rmtree(target, ignore_errors=True)
+            tmp.rename(target)
+    return Ros2Cli(target)

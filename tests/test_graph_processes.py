@@ -17,7 +17,7 @@ from msgs_py.catalogue import DROP_RIG_CHANNELS
 from rig_nodes.nodes.graph import Graph, executable
 
 EXECUTABLES = {"sim_nodes": ["simulator"],
-               "rig_nodes": ["cfc_filter", "evaluator", "recorder", "player", "comparator",
+               "rig_nodes": ["cfc_filter", "evaluator", "recorder", "player", "comparator", "foxglove_view",
                              "rigtwin"]}
 
 

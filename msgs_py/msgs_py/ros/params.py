@@ -23,6 +23,8 @@ from rclpy.exceptions import ParameterException
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
+from msgs_py.catalogue import CATALOGUE
+
 Check = Callable[[Any], None]  # raises ValueError(reason) for a value it refuses
 
 
@@ -161,3 +163,15 @@ def non_negative(value: float) -> None:
 def required(value: str) -> None:
     if not value:
         raise ValueError("a value is required")
+
+
+def catalogue_channels(values: Sequence[str]) -> None:
+    """At least one channel, each of the catalogue."""
+    each_one_of(CATALOGUE, "channel", empty_ok=False)(values)
+
+
+def final_report_params() -> list[Param]:
+    """The parameters of a node that can stop by itself once its final report is out."""
+    return [Param("exit_when_done", False, "stop after the final report"),
+            Param("report_subscribers", 0, "with exit_when_done: subscriptions the final report "
+                  "must reach first", non_negative)]

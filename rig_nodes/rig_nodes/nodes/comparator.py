@@ -12,11 +12,11 @@ from rigtwin_interfaces.msg import ComparisonReport, TestEvent
 from msgs_py import topics
 from msgs_py.assembly import StreamAssembly
 from msgs_py.blocks import Block
-from msgs_py.catalogue import CATALOGUE, DROP_RIG_CHANNELS
+from msgs_py.catalogue import DROP_RIG_CHANNELS
 from msgs_py.channelset import ChannelSet
 from msgs_py.messages import comparison_report, event_name
 from msgs_py.ros.messages import live
-from msgs_py.ros.params import Param, declare_parameters, each_one_of, non_negative, one_of, positive
+from msgs_py.ros.params import Param, catalogue_channels, declare_parameters, final_report_params, one_of, positive
 from msgs_py.ros.runtime import LATCHED_QOS, GapReporter, run_node, stop_soon
 from msgs_py.ros.streams import subscribe_stream
 from rig_nodes.core.compare.sets import SetComparison, channel_score_fields, compare_sets
@@ -42,16 +42,14 @@ class ComparatorNode(Node):
             Param("reference_namespace", "ref", "namespace of the reference (a bag player)"),
             Param("stage", "filtered", "filtered or raw blocks", one_of(topics.STAGES)),
             Param("channels", list(DROP_RIG_CHANNELS), "channels",
-                  each_one_of(CATALOGUE, "channel", empty_ok=False)),
+                  catalogue_channels),
             Param("report_period", 1.0, "s between running reports", positive, dynamic=True),
             Param("final_timeout", 5.0, "s after both ENDs to wait for incomplete channels",
                   positive, dynamic=True),
             Param("idle_end", 2.0, "s without new blocks after which a side without END events "
                   "has ended", positive, dynamic=True),
             Param("report_dir", "", "write the final report files here"),
-            Param("exit_when_done", False, "stop after the final report"),
-            Param("report_subscribers", 0, "with exit_when_done: subscriptions the final report "
-                  "must reach first", non_negative),
+            *final_report_params(),
         ], on_change=self._on_parameters)
         g = values.__getitem__
         stage = g("stage")

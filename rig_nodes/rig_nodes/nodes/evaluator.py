@@ -10,10 +10,10 @@ from rigtwin_interfaces.msg import CriteriaReport, TestEvent
 from msgs_py import topics
 from msgs_py.assembly import StreamAssembly
 from msgs_py.blocks import Block
-from msgs_py.catalogue import CATALOGUE, DROP_RIG_CHANNELS
+from msgs_py.catalogue import DROP_RIG_CHANNELS
 from msgs_py.messages import criteria_report, event_name
 from msgs_py.ros.messages import live
-from msgs_py.ros.params import Param, declare_parameters, each_one_of, non_negative, one_of, positive
+from msgs_py.ros.params import Param, catalogue_channels, declare_parameters, final_report_params, one_of, positive
 from msgs_py.ros.runtime import LATCHED_QOS, GapReporter, run_node, stop_soon
 from msgs_py.ros.streams import subscribe_stream
 from rig_nodes.core.criteria import evaluate
@@ -27,14 +27,12 @@ class EvaluatorNode(Node):
             Param("namespace", "", "topic namespace of the rig"),
             Param("source", "filtered", "filtered or raw blocks", one_of(topics.STAGES)),
             Param("channels", list(DROP_RIG_CHANNELS), "channels to evaluate",
-                  each_one_of(CATALOGUE, "channel", empty_ok=False)),
+                  catalogue_channels),
             Param("report_period", 0.1, "s between running reports", positive, dynamic=True),
             Param("final_timeout", 10.0, "s after END to wait for channels that are still "
                   "incomplete", positive, dynamic=True),
             Param("report_path", "", "write the final report.json here"),
-            Param("exit_when_done", False, "stop after the final report"),
-            Param("report_subscribers", 0, "with exit_when_done: subscriptions the final report "
-                  "must reach first", non_negative),
+            *final_report_params(),
         ], on_change=self._on_parameters)
         ns, source = values["namespace"], values["source"]
         self.channels = [c for c in values["channels"] if c]

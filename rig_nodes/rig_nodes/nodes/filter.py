@@ -16,7 +16,7 @@ from msgs_py.assembly import StreamProgress
 from msgs_py.blocks import FILTER_TYPES, FILTER_VARIANTS, Block
 from msgs_py.catalogue import CATALOGUE, CFC_CLASSES, DROP_RIG_CHANNELS
 from msgs_py.messages import event_name
-from msgs_py.ros.params import Param, declare_parameters, each_one_of, one_of
+from msgs_py.ros.params import Param, catalogue_channels, declare_parameters, one_of
 from msgs_py.ros.runtime import LATCHED_QOS, GapReporter, run_node
 from msgs_py.ros.streams import StreamPublisher, subscribe_stream
 from rig_nodes.core.cfc import StreamingCfcFilter, warm_up
@@ -78,7 +78,7 @@ class CfcFilterNode(Node):
             Param("channel_cfc", [""], "per-channel classes, e.g. ['head_az=1000', "
                   "'lumbar_fz=600']; from the next test", _check_channel_cfc, dynamic=True),
             Param("channels", list(DROP_RIG_CHANNELS), "catalogue channels to filter",
-                  each_one_of(CATALOGUE, "channel", empty_ok=False)),
+                  catalogue_channels),
             Param("namespace", "", "topic namespace of the rig (e.g. 'ref' for a replayed bag)"),
             Param("transport", "blocks", "output as blocks (a SampleBlock per channel) or "
                   "frames (one SampleFrame per input message); either input is taken",

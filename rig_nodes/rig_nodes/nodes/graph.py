@@ -37,6 +37,49 @@ def twin_parameters(bag: Path, *, transport: str = "blocks", comparator: bool = 
     }
 
 
+@dataclass(frozen=True)
+class Process:
+    """One node of a graph: a name, the `ros2 run` package and executable, its parameters."""
+
+    name: str
+    package: str
+    executable: str
+    params: dict
+
+
+def twin_processes(bag: Path, *, scenario: str, test_id: str, paced: bool = True,
+                   transport: str = "blocks", overrides: list[str] | None = None,
+                   reference: Path | None = None, report_dir: Path | None = None,
+                   report_path: Path | None = None, foxglove_port: int | None = None,
+                   start_delay: float = 0.5) -> list[Process]:
+    """The whole twin graph of one test, in start order (the simulator last), for `rigtwin demo`
+    and `ros2 launch rig_nodes twin.launch.py` alike: recorder, (comparator + bag player
+    against ``reference``), evaluator, CFC filter (CFC 180), (Foxglove view), simulator."""
+    compare = reference is not None
+    twin = twin_parameters(bag, transport=transport, comparator=compare)
+    procs = [Process("recorder", "rig_nodes", "recorder", twin["recorder"])]
+    if compare:
+        procs += [
+            Process("comparator", "rig_nodes", "comparator",
+                    {"report_dir": str(report_dir or ""), "exit_when_done": True,
+                     "report_subscribers": RECORDER_REPORT_SUBSCRIPTIONS}),
+            Process("player", "rig_nodes", "player",
+                    {"bag": str(Path(reference).resolve()), "namespace": "ref",
+                     "rate": 1.0 if paced else 0.0, "wait_for_subscribers": 1,
+                     "stages": ["filtered"]})]
+    procs += [Process("evaluator", "rig_nodes", "evaluator",
+                      {**twin["evaluator"], "report_path": str(report_path or "")}),
+              Process("cfc_filter", "rig_nodes", "cfc_filter", {**twin["cfc_filter"], "cfc": 180})]
+    if foxglove_port is not None:
+        procs.append(Process("foxglove_view", "rig_nodes", "foxglove_view",
+                             {"port": int(foxglove_port), "exit_when_done": False}))
+    procs.append(Process("simulator", "sim_nodes", "simulator",
+                         {**twin["simulator"], "scenario": scenario, "paced": paced,
+                          "test_id": test_id, "start_delay": start_delay,
+                          "overrides": list(overrides or []) or [""]}))
+    return procs
+
+
 def executable(package: str, name: str) -> Path:
     """Resolve PKG EXE exactly like ros2run: ament index → prefix → lib/PKG/EXE."""
     from ament_index_python.packages import PackageNotFoundError, get_package_prefix

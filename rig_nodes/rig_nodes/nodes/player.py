@@ -141,6 +141,13 @@ class PlayerNode(Node):
                 if t >= offset or m[1] == interfaces.TEST_EVENT]
         self.messages = [m for m, _ in kept]
         self.due_s = [max(0.0, t - offset) for _, t in kept]
+        # a pass lasts until the end of its last block: the next one follows on without a pause
+        last_block = next((m for m in reversed(self.messages) if m[1] != interfaces.TEST_EVENT), None)
+        if last_block is None:
+            raise ValueError(f"parameter start_offset: {offset} s is past the recording's end")
+        block = decode_blocks(last_block[3], last_block[1] == interfaces.SAMPLE_FRAME)[0][0]
+        self.pass_s = self.due_s[-1] + (block.data.size / block.sample_rate
+                                        if block.sample_rate > 0 else 0.0)
         self.recorded_ids = sorted({recorded_test_id(m[1], m[3]) for m in self.messages})
         self.pass_number = 1
         self._payloads = [m[3] for m in self.messages]
@@ -196,7 +203,11 @@ class PlayerNode(Node):
         self._payloads = [retitled(m[1], m[3], recorded_test_id(m[1], m[3]) + suffix)
                           for m in self.messages]
         self.position = 0
-        self._anchor = (time.monotonic(), 0.0)
+        mono, rec = self._anchor
+        # the new pass starts where the last one ended on the replay clock (however long the
+        # retitling took): the block rate stays that of the DAQ across passes
+        self._anchor = ((mono + (self.pass_s - rec) / self.rate) if self.rate > 0
+                        else time.monotonic(), 0.0)
         self.get_logger().info(f"pass {self.pass_number}: test "
                                f"{', '.join(i + suffix for i in self.recorded_ids)}")
 

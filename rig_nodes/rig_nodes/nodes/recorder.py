@@ -13,10 +13,10 @@ from rigtwin_interfaces.msg import ComparisonReport, CriteriaReport, SampleBlock
 from msgs_py import interfaces, topics
 from msgs_py.assembly import StreamProgress
 from msgs_py.bags import BagWriter
-from msgs_py.catalogue import CATALOGUE, DROP_RIG_CHANNELS
+from msgs_py.catalogue import DROP_RIG_CHANNELS
 from msgs_py.cdr import decode_blocks
 from msgs_py.messages import event_name
-from msgs_py.ros.params import Param, declare_parameters, each_one_of, required
+from msgs_py.ros.params import Param, catalogue_channels, declare_parameters, each_one_of, required
 from msgs_py.ros.runtime import DIAGNOSTICS_QOS, LATCHED_QOS, STREAM_QOS, GapReporter, run_node
 
 
@@ -30,7 +30,7 @@ class RecorderNode(Node):
             Param("overwrite", False, "replace an existing bag"),
             Param("namespaces", [""], "rig namespaces to record"),
             Param("channels", list(DROP_RIG_CHANNELS), "channels to record",
-                  each_one_of(CATALOGUE, "channel", empty_ok=False)),
+                  catalogue_channels),
             Param("stop_after_final", False, "finalise the bag after the final criteria report"),
             Param("wait_for_comparison", False, "with stop_after_final: also wait for the final "
                   "comparison report"),

@@ -15,6 +15,7 @@ from rig_nodes.cli.text import format_comparison, format_criteria, format_figure
 NAME = "demo"
 HELP = "run the live graph on drop-3m05 and report"
 SCENARIO = "drop-3m05"
+FOXGLOVE_PORT = 8765  # Foxglove's usual WebSocket port
 # the repository's bags/ (env.sh sets RIGTWIN_ROOT; the source tree's when run from it)
 REFERENCE_BAG = (Path(os.environ.get("RIGTWIN_ROOT", Path(__file__).resolve().parents[4]))
                  / "bags" / "drop-3m05-as-tested")
@@ -31,6 +32,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--reference", type=Path, default=None,
                    help="reference bag to compare with (default: bags/drop-3m05-as-tested)")
     p.add_argument("--no-compare", action="store_true", help="skip the live comparison")
+    p.add_argument("--foxglove", type=int, nargs="?", const=FOXGLOVE_PORT, default=None,
+                   metavar="PORT", help="also serve a live view to Foxglove (WebSocket, "
+                   f"ws://localhost:PORT, default {FOXGLOVE_PORT}) while the test streams")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -38,16 +42,18 @@ def run(args: argparse.Namespace) -> int:
     out.parent.mkdir(parents=True, exist_ok=True)
     reference = None if args.no_compare else (args.reference or REFERENCE_BAG)
     return run_demo(out, paced=not args.unpaced, transport=args.transport, timeout=args.timeout,
-                    reference=reference if reference and Path(reference).exists() else None)
+                    reference=reference if reference and Path(reference).exists() else None,
+                    foxglove=args.foxglove)
 
 
 def run_demo(out: Path, paced: bool = True, timeout: float = 120.0,
-             reference: Path | None = None, transport: str = "blocks") -> int:
+             reference: Path | None = None, transport: str = "blocks",
+             foxglove: int | None = None) -> int:
     from msgs_py.bags import read_bag
     from msgs_py.catalogue import DROP_RIG_CHANNELS
     from rig_nodes.core.drop_figures import drop_figures
     from rig_nodes.core.io.atomic import atomic_directory
-    from rig_nodes.nodes.graph import RECORDER_REPORT_SUBSCRIPTIONS, Graph, twin_parameters
+    from rig_nodes.nodes.graph import Graph, twin_processes
     from rig_nodes.report.json_report import write_json
     from rig_nodes.report.plots import plot_channels
 
@@ -57,22 +63,12 @@ def run_demo(out: Path, paced: bool = True, timeout: float = 120.0,
         t_start = time.monotonic()
         try:
             compare = reference is not None
-            twin = twin_parameters(bag_path, transport=transport, comparator=compare)
-            graph.start("recorder", "rig_nodes", "recorder", twin["recorder"])
-            if compare:
-                graph.start("comparator", "rig_nodes", "comparator",
-                            {"report_dir": str(tmp / "comparison"), "exit_when_done": True,
-                             "report_subscribers": RECORDER_REPORT_SUBSCRIPTIONS})
-                graph.start("player", "rig_nodes", "player",
-                            {"bag": str(Path(reference).resolve()), "namespace": "ref",
-                             "rate": 1.0 if paced else 0.0, "wait_for_subscribers": 1,
-                             "stages": ["filtered"]})
-            graph.start("evaluator", "rig_nodes", "evaluator",
-                        {**twin["evaluator"], "report_path": str(tmp / "criteria-live.json")})
-            graph.start("cfc_filter", "rig_nodes", "cfc_filter", {**twin["cfc_filter"], "cfc": 180})
-            graph.start("simulator", "sim_nodes", "simulator",
-                        {**twin["simulator"], "scenario": SCENARIO, "paced": paced,
-                         "test_id": f"{SCENARIO}-demo", "start_delay": 0.5})
+            for proc in twin_processes(bag_path, scenario=SCENARIO, test_id=f"{SCENARIO}-demo",
+                                       paced=paced, transport=transport, reference=reference,
+                                       report_dir=tmp / "comparison",
+                                       report_path=tmp / "criteria-live.json",
+                                       foxglove_port=foxglove):
+                graph.start(proc.name, proc.package, proc.executable, proc.params)
             graph.wait(["simulator", "evaluator", "recorder"]
                        + (["player", "comparator"] if compare else []), t_start + timeout)
         finally:
