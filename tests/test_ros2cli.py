@@ -116,3 +116,13 @@ def test_ros2_launch_runs_a_whole_test_to_a_bag(ros2cli, ros_domain, tmp_path, s
     # 50 ms of pre-trigger and the 0.1 s of the short test at 12.5 kHz (end sample included)
     assert abs(contents.raw.n_samples - round(0.15 * contents.raw.fs)) <= 1
     assert "error" not in proc.stderr.lower()
+
+
+def test_ros2_launch_refuses_bad_arguments_before_starting_anything(ros2cli, ros_domain, tmp_path):
+    bag = tmp_path / "never"
+    proc = ros2cli.run("launch", "rig_nodes", "twin.launch.py", f"output:={bag}",
+                       "transport:=pigeon", timeout=120)
+    said = proc.stdout + proc.stderr
+    assert proc.returncode != 0
+    assert "argument transport: 'pigeon' is not one of blocks, frames" in said
+    assert "process started" not in said and not bag.exists()

@@ -56,19 +56,39 @@ def _ros_args(proc: Process) -> list[str]:
     return args
 
 
+def _checked(arg: dict[str, str], bag: Path) -> dict:
+    """The launch arguments the graph needs checked before any node starts (ValueError: one line,
+    and `ros2 launch` ends with an error)."""
+    if arg["transport"] not in TRANSPORTS:
+        raise ValueError(f"argument transport: {arg['transport']!r} is not one of {', '.join(TRANSPORTS)}")
+    paced = arg["paced"].lower()
+    if paced not in ("true", "false"):
+        raise ValueError(f"argument paced: {arg['paced']!r} is not true or false")
+    try:
+        overrides = yaml.safe_load(arg["overrides"]) or []
+    except yaml.YAMLError:
+        raise ValueError(f"argument overrides: {arg['overrides']!r} is not a YAML list") from None
+    overrides = [overrides] if isinstance(overrides, str) else [str(o) for o in overrides]
+    port = arg["foxglove_port"]
+    if port and not (port.isdigit() and int(port) <= 65535):
+        raise ValueError(f"argument foxglove_port: {port!r} is not a port number")
+    if bag.exists():
+        raise ValueError(f"argument output: {bag} exists already")
+    if arg["reference"] and not Path(arg["reference"]).exists():
+        raise ValueError(f"argument reference: no bag {arg['reference']}")
+    return {"paced": paced == "true", "overrides": overrides,
+            "foxglove_port": int(port) if port else None}
+
+
 def _nodes(context) -> list:
     arg = {name: LaunchConfiguration(name).perform(context) for name in ARGUMENTS}
     test_id = arg["test_id"] or f"{Path(arg['scenario']).stem}-{time.strftime('%Y%m%dT%H%M%S')}"
     bag = Path(arg["output"] or test_id).resolve()
-    overrides = yaml.safe_load(arg["overrides"]) or []
-    overrides = [overrides] if isinstance(overrides, str) else [str(o) for o in overrides]
-    reference = Path(arg["reference"]) if arg["reference"] else None
     procs = twin_processes(
         bag, scenario=arg["scenario"], test_id=test_id, transport=arg["transport"],
-        paced=arg["paced"].lower() in ("true", "1", "yes"), overrides=overrides,
-        reference=reference,
+        reference=Path(arg["reference"]) if arg["reference"] else None,
         report_dir=Path(arg["report_dir"]) if arg["report_dir"] else bag.with_name(bag.name + "-comparison"),
-        foxglove_port=int(arg["foxglove_port"]) if arg["foxglove_port"] else None)
+        **_checked(arg, bag))
     nodes = {p.name: ExecuteProcess(cmd=[str(executable(p.package, p.executable)), *_ros_args(p)],
                                     name=p.name, output="screen", emulate_tty=False)
              for p in procs}
