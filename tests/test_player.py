@@ -124,3 +124,25 @@ def test_loop_replays_each_pass_as_a_new_test(rclpy_context):
     assert len({until for _, until in finals}) == 1  # the same test, evaluated to its end
     for node in (cfc, evaluator, comparator):
         assert node.gaps.gaps == [], type(node).__name__
+
+
+def test_the_filter_keeps_a_test_whose_armed_event_comes_late(rclpy_context):
+    """ARMED of the test already streaming (it may arrive after the first blocks: another
+    topic) keeps its filter state; ARMED of another test starts afresh."""
+    import numpy as np
+
+    from msgs_py.blocks import Block
+    from msgs_py.messages import test_event
+    from msgs_py.ros.messages import live
+
+    cfc = CfcFilterNode(context=rclpy_context, parameter_overrides=params(channels=["lumbar_fz"]))
+    try:
+        for first in (0, 125, 250):
+            cfc.on_blocks([Block("lumbar_fz", "N", 12500.0, first, np.ones(125))], 0, "T")
+        cfc.on_event(test_event(live, "armed", 0, "T", "drop-3m05", -0.8, 12500.0))
+        assert cfc.progress.next_index == {"lumbar_fz": 375} and len(cfc.streams) == 1
+        cfc.on_event(test_event(live, "armed", 0, "U", "drop-3m05", -0.8, 12500.0))
+        assert cfc.progress.next_index == {} and cfc.streams == {}
+        assert cfc.progress.test_id == "U" and cfc.gaps.gaps == []
+    finally:
+        cfc.destroy_node()

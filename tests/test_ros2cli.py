@@ -68,8 +68,14 @@ def test_param_set_refusals_leave_the_nodes_running(ros2cli, ros_domain, tmp_pat
         graph.start("recorder", "rig_nodes", "recorder", {"output": str(tmp_path / "bag")})
 
         def param(*args: str) -> str:
-            proc = ros2cli.run("param", *args, "--no-daemon", "--spin-time", "2", timeout=90)
-            return (proc.stdout + proc.stderr).strip()
+            # each call is a new process that discovers the graph anew: on a loaded machine it
+            # may not find the node within its spin time, so it asks again
+            for _ in range(4):
+                proc = ros2cli.run("param", *args, "--no-daemon", "--spin-time", "2", timeout=90)
+                said = (proc.stdout + proc.stderr).strip()
+                if said != "Node not found":
+                    break
+            return said
 
         deadline = time.monotonic() + 90
         wanted = {"/cfc_filter", "/evaluator", "/recorder"}

@@ -148,7 +148,10 @@ class CfcFilterNode(Node):
     def on_event(self, msg: TestEvent) -> None:
         # Events travel on their own topic, so END may overtake the last blocks: each stream
         # is flushed once its input has reached END's sample index.
-        if event_name(msg) == "armed":
+        # ARMED starts a new test, unless it is the one already streaming (an ARMED that came
+        # after the test's first blocks)
+        if event_name(msg) == "armed" and (msg.test_id != self.progress.test_id
+                                           or self.progress.end_index is not None):
             self._new_test(msg.test_id)
         if event_name(msg) != "end":
             return
