@@ -18,7 +18,7 @@ from rig_nodes.cli.verbs.demo import DESIGN_VALUE_OVERRIDES
 from rig_nodes.nodes.graph import Graph, executable
 
 EXECUTABLES = {"sim_nodes": ["simulator"],
-               "rig_nodes": ["cfc_filter", "evaluator", "recorder", "player", "comparator",
+               "rig_nodes": ["cfc_filter", "evaluator", "recorder", "player", "comparator", "foxglove_view",
                              "rigtwin"]}
 
 
