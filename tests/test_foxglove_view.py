@@ -76,15 +76,20 @@ def test_foxglove_client_gets_the_samples_and_the_final_criteria(ws_client, tmp_
                                    str(out), "120"], stdout=subprocess.PIPE, text=True)
         assert client.stdout.readline().strip() == "ready"
         for proc in twin_processes(bag, scenario="drop-3m05", test_id="foxglove-check",
-                                   paced=False, overrides=short_test):
+                                   paced=False, overrides=short_test, viewers=1):
             graph.start(proc.name, proc.package, proc.executable, proc.params)
         graph.wait(["simulator", "evaluator", "recorder"], time.monotonic() + 120)
-        assert client.wait(timeout=60) == 0, out.read_text() if out.exists() else ""
+        try:
+            client.wait(timeout=60)
+        except subprocess.TimeoutExpired:
+            client.terminate()  # it writes what it has
+            client.wait(timeout=10)
+        got = json.loads(out.read_text())
+        assert client.returncode == 0, (got["why"], {t: len(m) for t, m in got["topics"].items()})
     finally:
         if client is not None and client.poll() is None:
             client.kill()
         graph.stop()
-    got = json.loads(out.read_text())
     assert got["server"] == "rigtwin"
     contents = read_bag(bag)
     assert contents.gaps == []

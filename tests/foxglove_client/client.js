@@ -36,4 +36,5 @@ client.on("message", ({ subscriptionId, data }) => {
 });
 client.on("error", (err) => finish(1, `error: ${err}`));
 client.on("close", () => finish(1, "the server closed the connection"));
+process.on("SIGTERM", () => finish(3, "terminated"));
 setTimeout(() => finish(2, "timed out"), Number(timeoutS || 60) * 1000);
