@@ -45,7 +45,7 @@ def _test_data() -> np.ndarray:
 
 def _drop_channels(data: np.ndarray) -> dict[str, np.ndarray]:
     t = np.arange(N_SAMPLES) / FS
-    channels = {name: data[k].copy() for k, name in enumerate(DROP_RIG_CHANNELS)}
+    channels = {name: data[k].copy() for k, name in enumerate(DROP_RIG_CHANNELS[:N_CHANNELS])}
     channels["lumbar_fz"] = 300.0 * data[6]
     for name in ("seat_stroke", "subfloor_stroke_front", "subfloor_stroke_rear"):
         channels[name] = 0.12 * np.clip((t - 0.2) / 0.05, 0, 1)

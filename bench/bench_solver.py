@@ -47,12 +47,14 @@ def run(repeats: int = 5) -> dict[str, float]:
     kernel = median_wall(integrate)
     batch = variants(BATCH_VARIANTS)
     simulate_batch(batch[:2])
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     simulate_batch(batch)
-    batch_wall = time.perf_counter() - start
+    batch_wall, batch_cpu = time.perf_counter() - start, time.process_time() - cpu
+    # CPU seconds too: on a shared machine the wall figures say as much about the load
     return {"solver_rtf": simulated / full, "kernel_rtf": simulated / kernel,
             "solver_steps_per_s": steps / full, "simulated_s": simulated,
-            "solver_batch_runs_per_s": BATCH_VARIANTS / batch_wall}
+            "solver_batch_runs_per_s": BATCH_VARIANTS / batch_wall,
+            "solver_batch_cpu_ms_per_run": 1e3 * batch_cpu / BATCH_VARIANTS}
 
 
 if __name__ == "__main__":

@@ -15,8 +15,9 @@ from rig_nodes.nodes.inprocess import record_twin
 ROOT = Path(__file__).resolve().parents[1]
 NBDL = ROOT / "tests" / "data" / "nbdl_15g_frontal_sled"  # real data kept in the repository
 
-# The drop test as it was run: the seat EA at its measured level (11 kN sizing x 1.12, the
-# calibrated default of drop-3m05), seen through a DAQ with noise, offsets and 16-bit steps.
+# The drop test as it was run: the seat EA at its measured level (11 kN sizing x the published
+# installation factor 1.12, the default of drop-3m05), seen through a DAQ with noise, offsets and
+# 16-bit steps.
 AS_TESTED = ["daq.enabled=true", "daq.acceleration.offset=0.25", "daq.force.offset=12.0",
              "daq.displacement.offset=0.0005",
              # the carriage sees a few thousand g at ground contact: a +/-10000 g range

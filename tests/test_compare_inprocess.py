@@ -7,6 +7,7 @@ from pathlib import Path
 import pytest
 
 from msgs_py.bags import read_bag
+from msgs_py.catalogue import DROP_RIG_CHANNELS
 from rig_nodes.core.compare.sets import compare_sets
 from rig_nodes.nodes.comparator import ComparatorNode
 from rig_nodes.nodes.filter import CfcFilterNode
@@ -37,7 +38,7 @@ def test_player_comparator_and_twin_in_one_process(rclpy_context, tmp_path):
     live = comparator.final_result
     assert live["alignment"]["method"] == "events"
     scores = {e["channel"]: e for e in live["channels"]}
-    assert len(scores) == 15
+    assert len(scores) == len(DROP_RIG_CHANNELS)
     for e in scores.values():
         assert 0.0 <= e["iso18571"]["R"] <= 1.0
     assert (tmp_path / "cmp" / "report.html").is_file()

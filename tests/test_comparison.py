@@ -35,7 +35,7 @@ def run(capsys, *argv) -> tuple[int, str, str]:
 def design_run(tmp_path_factory) -> Path:
     """The twin at design values: the seat absorber at its 11 kN sizing."""
     out = tmp_path_factory.mktemp("design") / "run"
-    assert main(["simulate", "drop-3m05", "--set", "elements.seat_ea.rate_factor=1.0", "--out",
+    assert main(["simulate", "drop-3m05", "--set", "elements.seat_ea.installation_factor=1.0", "--out",
                  str(out)]) == 0
     return out / "drop-3m05"
 

@@ -92,7 +92,7 @@ def test_inprocess_graph_reports_and_records(rclpy_context, tmp_path, offline_ru
         assert stream_topics == frame_topics
         assert contents.topics["/rig/frames/raw"] == -(-raw.n_samples // 125)
     else:
-        assert stream_topics.isdisjoint(frame_topics) and len(stream_topics) == 30
+        assert stream_topics.isdisjoint(frame_topics) and len(stream_topics) == 2 * len(DROP_RIG_CHANNELS)
 
 
 def test_player_replays_a_frames_bag_as_recorded(rclpy_context, ros_domain, tmp_path):

@@ -36,9 +36,19 @@ def test_channel_set_layout_and_conventions(nominal):
     assert ch.n_samples == 625 + 3750 + 1
     assert all(ch.units[n] == CATALOGUE[n].unit for n in DROP_RIG_CHANNELS)
     free_fall = ch.time < 0
+    preloaded = {"lumbar_fz", "shoulder_belt_fz", "lap_belt_fz", "seat_ea_fz", "seat_stroke"}
     for name in DROP_RIG_CHANNELS:
-        # nothing touches before t = 0: accelerometers read 0 (specific force), no load, no stroke
-        np.testing.assert_allclose(ch.channels[name][free_fall], 0.0, atol=1e-6)
+        # nothing touches the ground before t = 0: accelerometers read 0 (specific force); the
+        # seat and dummy carry only the belts' settled pretension, constant in the free fall
+        # (settled by dynamic relaxation: what is left of it is below 0.01 g and 0.5 N)
+        values = ch.channels[name][free_fall]
+        if name in preloaded:
+            np.testing.assert_allclose(values, values[0], atol=0.5)
+        elif CATALOGUE[name].quantity == "acceleration":
+            np.testing.assert_allclose(values, 0.0, atol=0.01 * G0)
+        else:
+            np.testing.assert_allclose(values, 0.0, atol=0.5 if CATALOGUE[name].unit == "N" else 1e-4)
+    assert ch.channels["lap_belt_fz"][0] > 0.0 and ch.channels["shoulder_belt_fz"][0] > 0.0
     # impact deceleration is positive (headward), loads are compressive, strokes shorten
     assert ch.channels["pelvis_az"].max() > 10 * G0
     assert ch.channels["lumbar_fz"].max() > 0 and ch.channels["seat_ea_fz"].min() >= 0
@@ -50,9 +60,12 @@ def test_energy_balance_at_every_sample(nominal):
     e = nominal.energy
     topo = nominal.raw.model.topology
     mass = float(nominal.raw.model.mass @ topo.translational)
-    assert mass == pytest.approx(74.0 + 12.0 + 54.383 + 6.2651 + 2.0)
-    assert e.released == pytest.approx(mass * G0 * 3.05)
-    assert e.potential[0] + e.kinetic[0] == pytest.approx(e.released, rel=1e-9)
+    s = load_scenario("drop-3m05")
+    assert mass == pytest.approx(sum(b.mass_kg for b in s.rig.bodies))
+    stored0 = e.stored[0]  # the belts' settled pretension
+    # (the settled bodies sit a fraction of a millimetre off the unloaded configuration)
+    assert e.released == pytest.approx(mass * G0 * 3.05 + stored0, rel=1e-5)
+    assert e.potential[0] + e.kinetic[0] + stored0 == pytest.approx(e.released, rel=1e-9)
     assert np.abs(e.balance_error).max() < 1e-9  # the leapfrog's discrete balance
     assert np.abs(e.balance_error_plain).max() < 0.01  # with ½mv²: its O(h²) term
     # the energy really went somewhere: most of it is dissipated by the absorbers at the end
@@ -108,18 +121,19 @@ def test_halving_the_step_changes_the_lumbar_peak_by_less_than_half_a_percent():
     assert abs(coarse - fine) / fine < 0.005
 
 
-def test_shoulder_belt_only_pulls_and_relieves_the_lumbar_spine(nominal):
+def test_belts_only_pull_and_carry_little_of_the_torso_at_the_lumbar_peak(nominal):
     raw = nominal.raw
-    belt_index, lumbar = raw.element("shoulder_belt"), raw.element("lumbar")
-    slack = load_scenario("drop-3m05").get("elements.shoulder_belt.slack_m")
-    belt, stretch = raw.force[:, belt_index], raw.delta[:, belt_index]
-    assert belt.min() >= 0.0
-    assert np.all(belt[stretch <= slack] == 0.0)  # slack straps carry nothing
-    assert belt.max() > 0.0
-    # without the straps the whole upper-body deceleration goes through the lumbar load cell
-    loose = integrate(load_scenario("drop-3m05", ["elements.shoulder_belt.slack_m=1.0"]))
-    assert loose.force[:, belt_index].max() == 0.0
-    assert loose.force[:, lumbar].max() > 1.05 * raw.force[:, lumbar].max()
+    lumbar = raw.force[:, raw.element("lumbar")]
+    shoulder = raw.force[:, raw.element("shoulder_belt")]
+    lap = raw.force[:, raw.element("lap_belt")]
+    assert shoulder.min() >= 0.0 and lap.min() >= 0.0
+    assert shoulder.max() > 0.0 and lap.max() > 0.0
+    peak = int(np.argmax(lumbar))
+    # the torso is held by the lumbar spine and the shoulder straps: the straps' share <= 10 %
+    assert shoulder[peak] / (shoulder[peak] + lumbar[peak]) <= 0.10
+    ch = nominal.channels.channels
+    np.testing.assert_array_equal(ch["shoulder_belt_fz"], shoulder)
+    np.testing.assert_array_equal(ch["lap_belt_fz"], lap)
 
 
 def test_calibration_grades_the_double_peak_and_column_bottoming(nominal):
@@ -135,8 +149,8 @@ def test_calibration_grades_the_double_peak_and_column_bottoming(nominal):
     assert double_peak_miss(bump(0.03, 1.0) + bump(0.05, 0.8) + bump(0.07, 0.8)) > 0.0
     assert bottoming_miss(nominal.raw) == 0.0
     columns = [f"elements.column_{c}" for c in ("fl", "fr", "rl", "rr")]
-    bottomed = integrate(load_scenario("drop-3m05", [f"{c}.rate_factor=1.0" for c in columns]
-                                       + [f"{c}.plateau_rise_n=0" for c in columns]))
+    bottomed = integrate(load_scenario("drop-3m05", [f"{c}.plateau_n=3500" for c in columns]
+                                       + [f"{c}.peak_n=4000" for c in columns]))
     assert bottomed.plastic[-1, [bottomed.element(c.split(".")[1]) for c in columns]].max() > 0.130
     assert bottoming_miss(bottomed) > 1.0
 

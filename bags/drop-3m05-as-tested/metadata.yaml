@@ -3,20 +3,20 @@ rosbag2_bagfile_information:
   compression_mode: ''
   custom_data: null
   duration:
-    nanoseconds: 157909033
+    nanoseconds: 327476868
   files:
   - duration:
-      nanoseconds: 157909033
-    message_count: 1086
+      nanoseconds: 327476868
+    message_count: 1231
     path: drop-3m05-as-tested.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797138525400502646
-  message_count: 1086
+      nanoseconds_since_epoch: 1797295066383797566
+  message_count: 1231
   relative_file_paths:
   - drop-3m05-as-tested.mcap
   ros_distro: rosbags
   starting_time:
-    nanoseconds_since_epoch: 1797138525400502646
+    nanoseconds_since_epoch: 1797295066383797566
   storage_identifier: mcap
   topics_with_message_count:
   - message_count: 4
@@ -149,6 +149,22 @@ rosbag2_bagfile_information:
         RIHS01_4c13385119bdedd091e87b5062c1381ded7e8767fb15677597cddf03a5131f3d
   - message_count: 36
     topic_metadata:
+      name: /rig/raw/shoulder_belt_fz
+      offered_qos_profiles: []
+      serialization_format: cdr
+      type: rigtwin_interfaces/msg/SampleBlock
+      type_description_hash: 
+        RIHS01_4c13385119bdedd091e87b5062c1381ded7e8767fb15677597cddf03a5131f3d
+  - message_count: 36
+    topic_metadata:
+      name: /rig/raw/lap_belt_fz
+      offered_qos_profiles: []
+      serialization_format: cdr
+      type: rigtwin_interfaces/msg/SampleBlock
+      type_description_hash: 
+        RIHS01_4c13385119bdedd091e87b5062c1381ded7e8767fb15677597cddf03a5131f3d
+  - message_count: 36
+    topic_metadata:
       name: /rig/filtered/carriage_az
       offered_qos_profiles: []
       serialization_format: cdr
@@ -267,7 +283,23 @@ rosbag2_bagfile_information:
       type: rigtwin_interfaces/msg/SampleBlock
       type_description_hash: 
         RIHS01_4c13385119bdedd091e87b5062c1381ded7e8767fb15677597cddf03a5131f3d
-  - message_count: 2
+  - message_count: 36
+    topic_metadata:
+      name: /rig/filtered/shoulder_belt_fz
+      offered_qos_profiles: []
+      serialization_format: cdr
+      type: rigtwin_interfaces/msg/SampleBlock
+      type_description_hash: 
+        RIHS01_4c13385119bdedd091e87b5062c1381ded7e8767fb15677597cddf03a5131f3d
+  - message_count: 36
+    topic_metadata:
+      name: /rig/filtered/lap_belt_fz
+      offered_qos_profiles: []
+      serialization_format: cdr
+      type: rigtwin_interfaces/msg/SampleBlock
+      type_description_hash: 
+        RIHS01_4c13385119bdedd091e87b5062c1381ded7e8767fb15677597cddf03a5131f3d
+  - message_count: 3
     topic_metadata:
       name: /rig/criteria
       offered_qos_profiles: []

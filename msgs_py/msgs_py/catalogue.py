@@ -100,7 +100,9 @@ _OPTIONAL = [
             "11HEAD0000H2ACYP", "ATD head centre of gravity, lateral (not on the drop rig)"),
 ]
 
-DROP_RIG_CHANNELS: tuple[str, ...] = tuple(c.id for c in _ENTRIES)
+# what drop-3m05 records: the drop rig's channels and its belt loads
+DROP_RIG_CHANNELS: tuple[str, ...] = tuple(c.id for c in _ENTRIES) + ("shoulder_belt_fz",
+                                                                      "lap_belt_fz")
 # what the vdt-* scenarios record (the study's VDT channel list, z only)
 VDT_CHANNELS: tuple[str, ...] = ("carriage_az", "seat_pan_az", "cushion_az", "seat_pan_fz",
                                  "lumbar_fz", "lumbar_az", "chest_az", "head_az", "pelvis_az",

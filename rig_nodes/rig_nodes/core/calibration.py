@@ -1,14 +1,18 @@
 """Calibration of the drop-3m05 model against the published test results (REFERENCE §1 B),
 measured from the model's channels with the same definitions as a recording (drop_figures).
 
-Only the parameters tagged ``calibrated`` in the scenario move; published values stay fixed.
-The search is a bounded differential evolution over :data:`CALIBRATED`, minimising
-:func:`objective`: the squared misses of the targets scaled by their tolerance bands, plus graded
-terms for the qualitative results (a clear double lumbar peak, the seat stroking after the
-subfloor crush, no bottoming of seat or columns) so the search has a slope towards them.  Run as
-a script to print the best parameter set as overrides::
+Five parameters move (:data:`CALIBRATED`, tagged ``calibrated`` in the scenario); everything
+else is published, measured or assumed.  The search is a bounded differential evolution whose
+generations run as one batch of the kernel, minimising :func:`objective`: the squared misses of
+the targets scaled by their tolerance bands, plus graded terms for the qualitative results (a
+clear double lumbar peak, the seat stroking after the subfloor crush, no bottoming) so the
+search has a slope towards them.  ``holdout`` leaves a target out of the fit, to predict it.
+The seat-pan stiffness is not searched: it follows from the cushion law and the published
+static seat test (pan deflection ~10 % of the cushion's at 8 kN, :func:`pan_stiffness`).
+Run as a script for the fit, each parameter's bounds and sensitivity, and the agreement of
+several optimiser seeds::
 
-    python -m rig_nodes.core.calibration [--maxiter N] [--seed S]
+    python -m rig_nodes.core.calibration [--maxiter N] [--seeds 0 1 2 3 4] [--holdout KEY]
 """
 from __future__ import annotations
 
@@ -25,7 +29,7 @@ from rig_nodes.core.drop_figures import PUBLISHED_DROP_TEST, drop_figures
 from sim_nodes.solver import elements as el
 from sim_nodes.solver.model import RawResult
 from sim_nodes.solver.scenario import Scenario, ScenarioError, load_scenario
-from sim_nodes.solver.simulate import SimResult, simulate
+from sim_nodes.solver.simulate import SimResult, simulate, simulate_batch
 
 TARGETS = tuple(t for t in PUBLISHED_DROP_TEST if t.key != "lumbar_peak_count")
 EXPECTED_LUMBAR_PEAKS = next(t.low for t in PUBLISHED_DROP_TEST if t.key == "lumbar_peak_count")
@@ -49,29 +53,16 @@ class Parameter:
 
 
 COLUMNS = ("column_fl", "column_fr", "column_rl", "column_rr")
-ATD_MASS_KG = 74.0  # published: the pelvis takes what the other segments leave of it
-ATD_OTHER_PATHS = ("bodies.head.mass_kg", "bodies.legs.mass_kg", "bodies.flesh.mass_kg")
+HOLDOUT = "subfloor_residual_rear_m"  # predicted, not fitted: published 88 mm
+STATIC_SEAT_LOAD_N = 8000.0  # published: static seat test to ~8000 N
+PAN_TO_CUSHION = 0.10  # published: pan-tip deflection ~10 % of cushion deflection there
 
 CALIBRATED = (
-    Parameter("bodies.torso.mass_kg", 30.5, 35.5),  # 35-40 kg above the lumbar load cell with head
-    Parameter("elements.lumbar.stiffness_npm", 2.0e5, 3.0e6, log=True),
-    Parameter("elements.lumbar.damping_nspm", 500.0, 1.0e4, log=True),
-    Parameter("elements.cushion.thickness_m", 0.051, 0.114),  # the published foam range
-    Parameter("elements.cushion.exponential_a_n", 100.0, 5000.0, log=True),
-    Parameter("elements.cushion.exponential_b_per_m", 10.0, 100.0),
-    Parameter("elements.cushion.densification_n", 100.0, 1.0e4, log=True),
-    Parameter("elements.cushion.g_inf", 0.2, 0.8),
-    Parameter("bodies.bucket.mass_kg", 6.0, 15.0),
-    Parameter("elements.seat_ea.peak_n", 11500.0, 16000.0),
-    Parameter("elements.seat_ea.peak_decay_m", 0.001, 0.02, log=True),
-    Parameter("elements.seat_ea.rate_factor", 1.05, 1.25),
-    Parameter("elements.shoulder_belt.stiffness_npm", 1.0e3, 6.0e4, log=True),
-    Parameter("elements.shoulder_belt.slack_m", 0.0, 0.05),
-    Parameter("elements.column_*.peak_n", 5600.0, 9000.0),
-    Parameter("elements.column_*.rate_factor", 1.05, 1.2),
-    Parameter("elements.column_*.plateau_rise_n", 0.0, 1100.0),  # "slight": at most 20 %
-    Parameter("elements.seat_ea.from_x_m", -0.05, 0.06),
-    Parameter("bodies.floor.mass_kg", 20.0, 55.0),  # whole drop mass stays within 110-150 kg
+    Parameter("elements.lumbar.stiffness_npm", 2.0e5, 5.0e6, log=True),
+    Parameter("elements.lumbar.damping_nspm", 200.0, 2.0e4, log=True),
+    Parameter("elements.cushion.exponential_a_n", 300.0, 1.0e5, log=True),
+    Parameter("elements.cushion.exponential_b_per_m", 5.0, 120.0),
+    Parameter("bodies.floor.mass_kg", 20.0, 70.0),  # whole drop mass within 110-150 kg
 )
 
 
@@ -80,28 +71,49 @@ def _paths(path: str) -> list[str]:
     return [path.replace("column_*", c) for c in COLUMNS] if "column_*" in path else [path]
 
 
+def static_cushion_deflection(scenario: Scenario, load_n: float = STATIC_SEAT_LOAD_N) -> float:
+    """Cushion deflection under a static load, m: the relaxed law G∞·Fe(δ) = load (bisection)."""
+    cushion = scenario.rig.element("cushion")
+    p = cushion.params
+    row = el.qlv_params(p["exponential_a_n"], p["exponential_b_per_m"], p["thickness_m"],
+                        p["densification_n"], p["strain_cap"], p["g_inf"],
+                        tuple(p["polynomial_coefficients"]), p["bottoming_stiffness_npm"])
+    low, high = 0.0, p["thickness_m"]
+    for _ in range(80):
+        mid = 0.5 * (low + high)
+        if p["g_inf"] * el.qlv_elastic_force(mid, row) < load_n:
+            low = mid
+        else:
+            high = mid
+    return 0.5 * (low + high)
+
+
+def pan_stiffness(scenario: Scenario) -> float:
+    """Seat-pan stiffness that makes the pan deflect PAN_TO_CUSHION of the cushion at 8 kN."""
+    return STATIC_SEAT_LOAD_N / (PAN_TO_CUSHION * static_cushion_deflection(scenario))
+
+
 def overrides_for(x: np.ndarray, base: Scenario) -> list[str]:
-    """``PATH=VALUE`` overrides of the parameter vector ``x`` (search coordinates)."""
+    """``PATH=VALUE`` overrides of the parameter vector ``x`` (search coordinates), with the
+    pan stiffness that the published static seat test then implies."""
     out = []
     for value, parameter in zip(x, CALIBRATED, strict=True):
         real = math.exp(value) if parameter.log else float(value)
         out.extend(f"{path}={real!r}" for path in _paths(parameter.path))
-        if parameter.path == "elements.cushion.g_inf":
-            weights = np.asarray(base.get("elements.cushion.prony_weights"), dtype=float)
-            scaled = weights / weights.sum() * (1.0 - real)
-            out.append("elements.cushion.prony_weights=["
-                       + ", ".join(repr(float(w)) for w in scaled) + "]")
-        if parameter.path == "elements.seat_ea.from_x_m":
-            out.append(f"sensors.floor_az.x_m={real!r}")  # the floor accelerometer at the seat
-        if parameter.path == "bodies.torso.mass_kg":
-            pelvis = ATD_MASS_KG - real - sum(base.get(p) for p in ATD_OTHER_PATHS)
-            out.append(f"bodies.pelvis.mass_kg={pelvis!r}")
+    try:
+        scenario = base.with_overrides(out)
+    except ScenarioError:
+        return out
+    out.append(f"elements.seat_pan.stiffness_npm={pan_stiffness(scenario)!r}")
     return out
 
 
-def misfit(figures: dict) -> float:
-    """Scaled squared target misses plus penalties for the qualitative results."""
-    cost = sum(((figures[t.key] - t.value) / t.tolerance) ** 2 for t in TARGETS)
+def misfit(figures: dict, holdout: str | None = HOLDOUT) -> float:
+    """Target misses (less ``holdout``) scaled by their bands under a robust (Cauchy) loss
+    ``log(1 + r²)``, so that a target the model cannot reach does not buy its last newtons with
+    the others; plus penalties for the qualitative results."""
+    cost = sum(math.log1p(((figures[t.key] - t.value) / t.tolerance) ** 2) for t in TARGETS
+               if t.key != holdout)
     cost += 4.0 * (figures["lumbar_peak_count"] - EXPECTED_LUMBAR_PEAKS) ** 2
     # the subfloor crushes first, then the seat strokes: a lead short of WANTED_LEAD_S is
     # penalised per millisecond
@@ -153,45 +165,105 @@ def bottoming_miss(raw: RawResult) -> float:
     return miss
 
 
-def objective(result: SimResult) -> float:
+def objective(result: SimResult, holdout: str | None = HOLDOUT) -> float:
     """What the search minimises: the sum of the three misses above."""
     lumbar = result.raw.force[:, result.raw.element("lumbar")]
-    return misfit(drop_figures(result.channels).to_dict()) + double_peak_miss(lumbar) \
+    return misfit(drop_figures(result.channels).to_dict(), holdout) + double_peak_miss(lumbar) \
         + bottoming_miss(result.raw)
 
 
-def evaluate(x: np.ndarray, base: Scenario) -> float:
-    try:
-        scenario = base.with_overrides(overrides_for(x, base))
-    except ScenarioError:
-        return 1e6
-    return objective(simulate(scenario))
+def _bounds() -> list[tuple[float, float]]:
+    return [(math.log(p.low), math.log(p.high)) if p.log else (p.low, p.high) for p in CALIBRATED]
 
 
-def calibrate(base: Scenario, maxiter: int = 40, seed: int = 0,
-              popsize: int = 8) -> tuple[list[str], SimResult]:
-    """Best overrides found for ``base`` and the run they give."""
-    bounds = [(math.log(p.low), math.log(p.high)) if p.log else (p.low, p.high)
-              for p in CALIBRATED]
-    x0 = np.array([math.log(base.get(p.path)) if p.log else base.get(p.path) for p in CALIBRATED])
-    x0 = np.clip(x0, [b[0] for b in bounds], [b[1] for b in bounds])
-    result = differential_evolution(evaluate, bounds, args=(base,), maxiter=maxiter,
-                                    popsize=popsize, seed=seed, x0=x0, tol=1e-8, polish=False)
+def evaluate_population(xs: np.ndarray, base: Scenario, holdout: str | None = HOLDOUT
+                        ) -> np.ndarray:
+    """Objective of each column of ``xs`` (search coordinates), all in one kernel batch."""
+    scenarios, index = [], []
+    costs = np.full(xs.shape[1], 1e6)
+    for j in range(xs.shape[1]):
+        try:
+            scenarios.append(base.with_overrides(overrides_for(xs[:, j], base)))
+            index.append(j)
+        except ScenarioError:
+            pass
+    if scenarios:
+        for j, result in zip(index, simulate_batch(scenarios, full=True), strict=True):
+            costs[j] = objective(result, holdout)
+    return costs
+
+
+def calibrate(base: Scenario, maxiter: int = 30, seed: int = 0, popsize: int = 10,
+              holdout: str | None = HOLDOUT) -> tuple[np.ndarray, list[str], SimResult]:
+    """Best parameter vector (search coordinates), its overrides and its run."""
+    result = differential_evolution(evaluate_population, _bounds(), args=(base, holdout),
+                                    maxiter=maxiter, popsize=popsize, seed=seed, tol=1e-8,
+                                    polish=False, vectorized=True, updating="deferred")
     best = overrides_for(result.x, base)
-    return best, simulate(base.with_overrides(best))
+    return result.x, best, simulate(base.with_overrides(best))
+
+
+def real_values(x: np.ndarray) -> list[float]:
+    return [math.exp(v) if p.log else float(v) for v, p in zip(x, CALIBRATED, strict=True)]
+
+
+def sensitivity(x: np.ndarray, base: Scenario, step: float = 0.05) -> dict[str, dict]:
+    """d(figure)/d(parameter) scaled to relative changes: the figure's relative change per
+    relative change of the parameter (central differences of ±``step``)."""
+    values = real_values(x)
+    keys = [t.key for t in TARGETS]
+    out: dict[str, dict] = {}
+    for i, parameter in enumerate(CALIBRATED):
+        figures = []
+        for sign in (-1.0, 1.0):
+            moved = list(values)
+            moved[i] = values[i] * (1.0 + sign * step) if values[i] != 0 else sign * step
+            xx = np.array([math.log(v) if p.log else v for v, p in zip(moved, CALIBRATED,
+                                                                           strict=True)])
+            figures.append(drop_figures(simulate(base.with_overrides(
+                overrides_for(xx, base))).channels).to_dict())
+        centre = drop_figures(simulate(base.with_overrides(overrides_for(x, base))).channels
+                              ).to_dict()
+        out[parameter.path] = {
+            k: (figures[1][k] - figures[0][k]) / (2 * step) / centre[k] if centre[k] else 0.0
+            for k in keys}
+    return out
+
+
+def bound_margins(x: np.ndarray) -> dict[str, float]:
+    """Distance of each calibrated value to its nearer bound, as a fraction of the range (in
+    the search coordinates)."""
+    return {p.path: float(min(v - lo, hi - v) / (hi - lo))
+            for v, p, (lo, hi) in zip(x, CALIBRATED, _bounds(), strict=True)}
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--scenario", default="drop-3m05")
-    parser.add_argument("--maxiter", type=int, default=40)
-    parser.add_argument("--popsize", type=int, default=8)
-    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--maxiter", type=int, default=30)
+    parser.add_argument("--popsize", type=int, default=10)
+    parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2, 3, 4])
+    parser.add_argument("--holdout", default=HOLDOUT, help="target left out ('' for none)")
     args = parser.parse_args()
     base = load_scenario(args.scenario)
-    best, result = calibrate(base, args.maxiter, args.seed, args.popsize)
-    print(json.dumps({"overrides": best, "figures": drop_figures(result.channels).to_dict(),
-                      "objective": objective(result)}, indent=2))
+    holdout = args.holdout or None
+    fits = []
+    for seed in args.seeds:
+        x, best, result = calibrate(base, args.maxiter, seed, args.popsize, holdout)
+        fits.append((x, best, result))
+    values = np.array([real_values(x) for x, _, _ in fits])
+    spread = (values.max(axis=0) - values.min(axis=0)) / np.abs(np.median(values, axis=0))
+    x, best, result = min(fits, key=lambda f: objective(f[2], holdout))
+    figures = drop_figures(result.channels).to_dict()
+    print(json.dumps({
+        "overrides": best, "figures": figures, "objective": objective(result, holdout),
+        "holdout": holdout,
+        "parameters": [{"path": p.path, "value": v, "low": p.low, "high": p.high,
+                        "bound_margin": bound_margins(x)[p.path],
+                        "seed_spread": float(s)}
+                       for p, v, s in zip(CALIBRATED, real_values(x), spread, strict=True)],
+        "seeds": {str(seed): real_values(f[0]) for seed, f in zip(args.seeds, fits, strict=True)},
+        "sensitivity": sensitivity(x, base)}, indent=2))
 
 
 if __name__ == "__main__":

@@ -19,7 +19,7 @@ elements:
     from: base
     to: impactor
     stiffness_npm: 5.0e+6     # assumed: as the drop-3m05 columns
-    peak_n: 6536.0            # calibrated: as the drop-3m05 columns
+    peak_n: 6600.0            # assumed: as the drop-3m05 columns
     plateau_n: 5500.0         # published: 127 N/cell dynamic plateau x 43.3 cells (5.5 kN column sizing)
     plateau_rise_n: 0.0       # assumed: as the drop-3m05 columns
     peak_decay_m: 0.005       # assumed: as the drop-3m05 columns

@@ -35,7 +35,7 @@ from sim_nodes.solver.scenario import BASE, Scenario
 FIXED, PULSE = 0, 1
 SENSE_BODY, SENSE_FORCE, SENSE_STROKE, SENSE_BASE = range(4)
 N_ENERGY = 6  # kinetic, leapfrog term Σ m h² a²/8, potential, stored, element work, base work
-SETTLE_DAMPING_PER_S = 150.0  # velocity damping of the static settling under belt pretension
+SETTLE_DAMPING_PER_S = 90.0  # velocity damping of the static settling under belt pretension (~2 x the slowest mode)
 SETTLE_SUBSTEPS = 4  # settling step = SETTLE_SUBSTEPS x the integration step
 
 
