@@ -245,19 +245,31 @@ def base_motion(kind, bp, t, gravity):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _forces(x, hx, ends, levers, law, params, state, aux, d, f, acc, inv, trans, g, n_el, n_dof):
-    """Element forces and body accelerations.  ``x``/``hx``/``acc`` are extended state
-    vectors: slot ``n_dof`` holds the base, slot ``n_dof + 1`` stays 0 (the pitch of a body that
-    does not pitch), so every element end is ``x[z] + lever·x[p]`` without branches."""
+def _forces(x, hx, ends, levers, law, params, state, aux, d, f, acc, inv, trans, g, n_el, n_dof,
+            work, dbu):
+    """Element forces and body accelerations; adds each element's trapezoid work to ``work``
+    (when given one) and returns the work the base did over the step (it moved by ``dbu``).
+    ``x``/``hx``/``acc`` are extended state vectors: slot ``n_dof`` holds the base, slot
+    ``n_dof + 1`` stays 0 (the pitch of a body that does not pitch), so every element end is
+    ``x[z] + lever·x[p]`` without branches."""
     for i in range(n_dof + 2):
         acc[i] = 0.0
+    base_work = 0.0
     for e in range(n_el):
         lo_z, lo_p, hi_z, hi_p = ends[e, 0], ends[e, 1], ends[e, 2], ends[e, 3]
         xl, xu = levers[e, 0], levers[e, 1]
-        d[e] = x[lo_z] + xl * x[lo_p] - x[hi_z] - xu * x[hi_p]
+        delta = x[lo_z] + xl * x[lo_p] - x[hi_z] - xu * x[hi_p]
         rate = hx[lo_z] + xl * hx[lo_p] - hx[hi_z] - xu * hx[hi_p]
-        force = laws.law_force(law[e], params, e * laws.N_PARAM, d[e], rate, state,
+        force = laws.law_force(law[e], params, e * laws.N_PARAM, delta, rate, state,
                                e * laws.N_STATE, aux, e * laws.N_AUX)
+        if work.size:
+            mean = 0.5 * (force + f[e])
+            work[e] += mean * (delta - d[e])
+            if lo_z == n_dof:
+                base_work += mean * dbu
+            elif hi_z == n_dof:
+                base_work -= mean * dbu
+        d[e] = delta
         f[e] = force
         acc[lo_z] -= force
         acc[lo_p] -= xl * force
@@ -265,6 +277,7 @@ def _forces(x, hx, ends, levers, law, params, state, aux, d, f, acc, inv, trans,
         acc[hi_p] += xu * force
     for i in range(n_dof):
         acc[i] = acc[i] * inv[i] - g * trans[i]
+    return base_work
 
 
 @njit(cache=True, error_model="numpy")
@@ -278,9 +291,8 @@ def _run_one(mass, params, bp, start, settle_steps, trans, ends_raw, levers, law
     aux = np.zeros(n_el * laws.N_AUX)
     d = np.zeros(n_el)
     f = np.zeros(n_el)
-    d_old = np.zeros(n_el)
-    f_old = np.zeros(n_el)
     work = np.zeros(n_el)
+    no_work = np.zeros(0)
     stored0 = np.zeros(n_el)
     # extended state vectors (see _forces); element ends index them through ``ends``
     u = np.zeros(n_dof + 2)
@@ -300,13 +312,13 @@ def _run_one(mass, params, bp, start, settle_steps, trans, ends_raw, levers, law
             laws.law_aux(law[e], params, e * laws.N_PARAM, hs, aux, e * laws.N_AUX)
         keep = 1.0 - SETTLE_DAMPING_PER_S * hs
         _forces(u, v, ends, levers, law, params, state, aux, d, f, a, inv, trans, 0.0,
-                n_el, n_dof)
+                n_el, n_dof, no_work, 0.0)
         for _ in range(settle_steps):
             for i in range(n_dof):
                 hv[i] = (v[i] + 0.5 * hs * a[i]) * keep
                 u[i] += hs * hv[i]
             _forces(u, hv, ends, levers, law, params, state, aux, d, f, a, inv, trans,
-                    0.0, n_el, n_dof)
+                    0.0, n_el, n_dof, no_work, 0.0)
             for i in range(n_dof):
                 v[i] = hv[i] + 0.5 * hs * a[i]
         for e in range(n_el):
@@ -327,7 +339,7 @@ def _run_one(mass, params, bp, start, settle_steps, trans, ends_raw, levers, law
     v[n_dof] = bv
     # forces of the start state (non-zero only under pretension)
     _forces(u, v, ends, levers, law, params, state, aux, d, f, a, inv, trans, gravity,
-            n_el, n_dof)
+            n_el, n_dof, no_work, 0.0)
     base_work = 0.0
     step = 0
     for s in range(n_samples):
@@ -345,20 +357,10 @@ def _run_one(mass, params, bp, start, settle_steps, trans, ends_raw, levers, law
                 for i in range(n_dof):
                     hv[i] = v[i] + 0.5 * h * a[i]
                     u[i] += h * hv[i]
-                for e in range(n_el):
-                    d_old[e] = d[e]
-                    f_old[e] = f[e]
-                _forces(u, hv, ends, levers, law, params, state, aux, d, f, a, inv,
-                        trans, gravity, n_el, n_dof)
+                base_work += _forces(u, hv, ends, levers, law, params, state, aux, d, f, a,
+                                     inv, trans, gravity, n_el, n_dof, work, bu - bu_old)
                 for i in range(n_dof):
                     v[i] = hv[i] + 0.5 * h * a[i]
-                for e in range(n_el):
-                    mean = 0.5 * (f[e] + f_old[e])
-                    work[e] += mean * (d[e] - d_old[e])
-                    if ends_raw[e, 0] < 0:
-                        base_work += mean * (bu - bu_old)
-                    elif ends_raw[e, 2] < 0:
-                        base_work -= mean * (bu - bu_old)
         held = step < hold_steps
         if held:
             bsf = gravity
