@@ -18,7 +18,7 @@ from msgs_py.catalogue import G0
 from rig_nodes.core.calibration import STATIC_SEAT_LOAD_N, static_cushion_deflection
 from rig_nodes.core.cfc import filter_channelset
 from rig_nodes.core.criteria import dri
-from rig_nodes.core.drop_figures import drop_figures
+from rig_nodes.core.drop_figures import drop_figures, specimen_figures
 from sim_nodes.solver import load_scenario, simulate
 
 TWO_MASS_NO_BELTS = ["occupant.form=two-mass", "cushion.form=linear",
@@ -48,11 +48,9 @@ def main() -> None:
     out["carriage_az_peak_g"] = peaks
     out["carriage_az_peak_change_2_vs_8"] = abs(peaks[2] - peaks[8]) / peaks[8]
     out["drop_figures_cfc180"] = drop_figures(filter_channelset(result.channels)).to_dict()
-    block = filter_channelset(simulate(load_scenario("honeycomb-block-drop")).channels).channels
-    stroke, force = block["specimen_stroke"], block["specimen_fz"]
-    rate = np.gradient(stroke, 1.0 / 12500.0)
-    crushing = (stroke > 0.005) & (rate > 0.2 * rate.max())
-    out["block_drop_n_per_cell"] = float(np.mean(force[crushing]) / (5500.0 / 127.0))
+    block = load_scenario("honeycomb-block-drop")
+    out["block_drop"] = specimen_figures(filter_channelset(simulate(block).channels),
+                                         block.get("specimen.cells"))
     pan = STATIC_SEAT_LOAD_N / drop.get("elements.seat_pan.stiffness_npm")
     out["static_seat_pan_over_cushion"] = pan / static_cushion_deflection(drop)
     vdt = simulate(load_scenario("vdt-10g"))

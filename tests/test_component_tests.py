@@ -2,11 +2,14 @@
 the cushion drops of the 41.5 kg mass, the static seat test; and the ground contact."""
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 
 from rig_nodes.core.calibration import PAN_TO_CUSHION, STATIC_SEAT_LOAD_N, static_cushion_deflection
 from rig_nodes.core.cfc import filter_channelset
+from rig_nodes.core.drop_figures import specimen_figures
 from sim_nodes.solver import load_scenario, simulate
 
 CELLS_PER_COLUMN = 5500.0 / 127.0  # published: 5.5 kN column sizing at 127 N per cell
@@ -19,13 +22,23 @@ def test_block_drop_reads_127_newton_per_cell_with_the_column_law():
     for key in ("stiffness_npm", "peak_n", "plateau_n", "plateau_rise_n", "peak_decay_m",
                 "rate_factor", "rate_speed_mps", "densification_stiffness_npm"):
         assert specimen[key] == column[key], key  # the very law of the drop's columns
-    ch = filter_channelset(simulate(block).channels).channels  # CFC 180, as the study
-    stroke, force = ch["specimen_stroke"], ch["specimen_fz"]
-    rate = np.gradient(stroke, 1.0 / 12500.0)
-    crushing = (stroke > 0.005) & (rate > 0.2 * rate.max())  # past the initiation peak
-    assert crushing.sum() > 100
-    per_cell = float(np.mean(force[crushing])) / CELLS_PER_COLUMN
-    assert per_cell == pytest.approx(127.0, rel=0.05)
+    assert block.get("specimen.cells") == pytest.approx(CELLS_PER_COLUMN, rel=1e-4)
+    chset = filter_channelset(simulate(block).channels)  # CFC 180, as the study
+    figures = specimen_figures(chset, block.get("specimen.cells"))
+    assert figures["specimen_plateau_n_per_cell"] == pytest.approx(127.0, rel=0.05)
+    assert figures["specimen_force_max_n"] > figures["specimen_plateau_n"]  # initiation peak
+
+
+def test_block_drop_from_the_command_line_prints_newton_per_cell(tmp_path, capsys):
+    from rig_nodes.cli.main import main
+
+    assert main(["simulate", "honeycomb-block-drop", "--format", "csv",
+                 "--out", str(tmp_path / "b")]) == 0
+    out = capsys.readouterr().out
+    assert "N per cell" in out
+    report = json.loads((tmp_path / "b" / "report.json").read_text())
+    assert report["specimen_figures"]["specimen_plateau_n_per_cell"] == pytest.approx(127.0,
+                                                                                      rel=0.05)
 
 
 def _cushion_drop(height: float):

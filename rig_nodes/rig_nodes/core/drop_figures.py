@@ -108,3 +108,22 @@ def drop_figures(chset: ChannelSet) -> DropFigures:
         subfloor_crush_done_s=float(crush_done),
         seat_ea_stroke_start_s=ea_start,
     )
+
+
+SPECIMEN_START_M = 0.005  # past the initiation peak of a honeycomb specimen (~1.5 cells)
+
+
+def specimen_figures(chset: ChannelSet, cells: float | None = None) -> dict:
+    """Figures of a component drop test from ``specimen_fz`` and ``specimen_stroke``: the mean
+    crush load while the specimen crushes past SPECIMEN_START_M faster than
+    STROKING_RATE_FRACTION of its peak rate (the study's mean plateau), the maximum stroke, and
+    the plateau per cell when the specimen's cell count is known."""
+    stroke, force = chset.channels["specimen_stroke"], chset.channels["specimen_fz"]
+    rate = np.gradient(stroke, 1.0 / chset.fs)
+    crushing = (stroke > SPECIMEN_START_M) & (rate > STROKING_RATE_FRACTION * max(rate.max(), 0.0))
+    plateau = float(np.mean(force[crushing])) if crushing.any() else 0.0
+    out = {"specimen_plateau_n": plateau, "specimen_stroke_max_m": float(stroke.max()),
+           "specimen_force_max_n": float(force.max())}
+    if cells:
+        out["specimen_plateau_n_per_cell"] = plateau / cells
+    return out

@@ -10,6 +10,8 @@ base:
   motion: drop
   height_m: 0.5             # assumed: drop height (the study's is not given; 330 J < the block's 570 J capacity)
   armed_lead_s: 1.0         # assumed: rig armed 1 s before release
+specimen:
+  cells: 43.307             # published: one column's cross-section, 5.5 kN / 127 N per cell
 bodies:
   impactor: {mass_kg: 68.0}  # published: 68 kg drop mass
 elements:

@@ -53,8 +53,9 @@ BODY = {"mass_kg": "positive", "pitch_inertia_kgm2": "positive"}
 ELEMENT_COMMON = {"law": "str", "from": "str", "to": "str", "from_x_m": "any", "to_x_m": "any",
                   "family": "str"}
 SENSOR = {"body": "str", "x_m": "any", "element": "str", "quantity": "choice:force|stroke"}
+SPECIMEN = {"cells": "positive"}  # what a component test's specimen is made of
 TOP_LEVEL = ("name", "description", "family", "base", "pulse", "bodies", "elements", "sensors",
-             "record", "daq", "repeats")
+             "record", "daq", "repeats", "specimen")
 
 
 @dataclass(frozen=True)
@@ -244,6 +245,8 @@ def validate_scenario(data: Mapping[str, Any]) -> Scenario:
         raise ScenarioError("pulse: only with base.motion: pulse")
     if "repeats" in data:
         checked["repeats"] = check_section(data["repeats"], REPEATS, "repeats.")
+    if "specimen" in data:
+        checked["specimen"] = check_section(data["specimen"], SPECIMEN, "specimen.")
     checked["record"] = check_section(data["record"], RECORD, "record.", {"settle_s": 0.3})
     checked["daq"] = check_section(data["daq"], DAQ, "daq.")
     for quantity in ("acceleration", "force", "displacement"):

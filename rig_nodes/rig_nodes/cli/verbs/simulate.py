@@ -44,10 +44,12 @@ def run(args: argparse.Namespace) -> int:
         results = [simulate(scenario, seed=args.seed)]
     wall = time.perf_counter() - t_wall
 
+    cells = scenario.get("specimen.cells") if scenario.has("specimen.cells") else None
+
     def write(folder: Path, raw: ChannelSet, events: dict[str, float]) -> list[dict]:
         filtered = filter_channelset(raw)
         criteria = criteria_of(filtered)
-        report = simulation_report(scenario.name, events, filtered, criteria)
+        report = simulation_report(scenario.name, events, filtered, criteria, cells)
         folder.mkdir(parents=True, exist_ok=True)
         if args.format == "csv":
             from rig_nodes.core.io.csv_io import write_channel_csv
@@ -78,18 +80,29 @@ def run(args: argparse.Namespace) -> int:
             criteria = write(tmp, results[0].channels, results[0].events)
     print(format_criteria(criteria))
     raw = results[0].channels
+    if {"specimen_fz", "specimen_stroke"} <= set(raw.channels):
+        from rig_nodes.core.drop_figures import specimen_figures
+
+        figures = specimen_figures(filter_channelset(raw), cells)
+        per_cell = figures.get("specimen_plateau_n_per_cell")
+        print(f"\nspecimen plateau {figures['specimen_plateau_n']:.0f} N (CFC 180)"
+              + (f" = {per_cell:.1f} N per cell" if per_cell is not None else "")
+              + f", stroke {1e3 * figures['specimen_stroke_max_m']:.1f} mm")
     what = f"{len(results)} repeats of " if args.repeats else ""
     print(f"\nsimulated {what}{raw.n_samples / raw.fs:.3f} s in {wall:.3f} s wall; wrote {args.out}")
     return 0
 
 
 def simulation_report(scenario: str, events: dict[str, float], filtered: ChannelSet,
-                      criteria: list[dict]) -> dict:
-    from rig_nodes.core.drop_figures import drop_figures
+                      criteria: list[dict], cells: float | None = None) -> dict:
+    from rig_nodes.core.drop_figures import drop_figures, specimen_figures
 
     figures = drop_figures(filtered).to_dict() if {"lumbar_fz", "seat_ea_fz", "seat_stroke"} \
         <= set(filtered.channels) else {}
-    return {"scenario": scenario, "sample_rate_hz": filtered.fs, "t0_s": filtered.t0,
-            "n_samples": filtered.n_samples, "events": events,
-            "criteria_filter": "CFC per catalogue default (SAE J211-1)", "criteria": criteria,
-            "drop_figures": figures}
+    report = {"scenario": scenario, "sample_rate_hz": filtered.fs, "t0_s": filtered.t0,
+              "n_samples": filtered.n_samples, "events": events,
+              "criteria_filter": "CFC per catalogue default (SAE J211-1)", "criteria": criteria,
+              "drop_figures": figures}
+    if {"specimen_fz", "specimen_stroke"} <= set(filtered.channels):
+        report["specimen_figures"] = specimen_figures(filtered, cells)
+    return report
