@@ -29,8 +29,9 @@ def test_calibrated_twin_is_in_the_published_band(figures, target):
 
 
 def test_the_missed_lumbar_peak_is_the_closest_defensible_fit(figures):
-    # documented in drop-3m05.calibration.json: 12.58 kN (published: slightly above 6670 N)
-    assert figures["lumbar_peak_n"] == pytest.approx(12580.0, rel=0.02)
+    # drop-3m05.calibration.json: 12.58 kN at the fit, 12.47 kN with the belts' pretension taken
+    # as the installed tension (published: slightly above 6670 N)
+    assert figures["lumbar_peak_n"] == pytest.approx(12470.0, rel=0.02)
 
 
 def test_subfloor_crushes_before_the_seat_strokes(figures):

@@ -101,8 +101,12 @@ def test_pulse_peak_duration_and_rise_are_settable_and_the_carriage_stops():
 
 
 def test_belts_are_pretensioned_and_only_pull():
-    result = simulate(load_scenario("vdt-10g"))
-    ch = result.channels.channels
-    for belt in ("shoulder_belt_fz", "lap_belt_fz"):
-        assert ch[belt][0] > 10.0  # 20 lb pretension, its vertical share, before the pulse
-        assert ch[belt].min() >= 0.0
+    scenario = load_scenario("vdt-10g")
+    ch = simulate(scenario).channels.channels
+    for belt in ("shoulder_belt", "lap_belt"):
+        # the installed belt holds the settled occupant with its pretension (20 lb): before the
+        # pulse the channel reads its vertical share T0 sin(angle)
+        p = scenario.rig.element(belt).params
+        expected = p["pretension_n"] * math.sin(math.radians(p["angle_deg"]))
+        assert ch[f"{belt}_fz"][0] == pytest.approx(expected, rel=1e-3)
+        assert ch[f"{belt}_fz"].min() >= 0.0

@@ -3,20 +3,20 @@ rosbag2_bagfile_information:
   compression_mode: ''
   custom_data: null
   duration:
-    nanoseconds: 327476868
+    nanoseconds: 197279301
   files:
   - duration:
-      nanoseconds: 327476868
+      nanoseconds: 197279301
     message_count: 1231
     path: drop-3m05-as-tested.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797295066383797566
+      nanoseconds_since_epoch: 1797296910160561692
   message_count: 1231
   relative_file_paths:
   - drop-3m05-as-tested.mcap
   ros_distro: rosbags
   starting_time:
-    nanoseconds_since_epoch: 1797295066383797566
+    nanoseconds_since_epoch: 1797296910160561692
   storage_identifier: mcap
   topics_with_message_count:
   - message_count: 4

@@ -68,17 +68,21 @@ def hunt_crossley_stored(p, o, d):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def belt(p, o, d, rate):
+def belt(p, o, d, rate, st, so, aux, ao):
     """Belt (webbing) seen along the rig's z axis, pulling only.
 
     ``p``: strap stiffness k (N/m along the strap, both straps together), damping c, slack s0
     (along the strap), pretension T0, sin of the strap's angle to the horizontal.  A vertical
-    shortening δ of the element stretches the strap by δ·sinθ; the strap tension is
-    T = T0 + k (δ sinθ − s0) + c δ̇ sinθ while positive, and the element force (the vertical
-    component on the bodies) is T·sinθ.
+    shortening δ of the element stretches the strap by (δ − δ0)·sinθ; the strap tension is
+    T = T0 + k ((δ − δ0) sinθ − s0) + c δ̇ sinθ while positive, and the element force (the
+    vertical component on the bodies) is T·sinθ.  δ0 (``st[so]``) is where the occupant settled
+    under the pretension: while settling (``aux[ao]`` = 1) the belt is tightened as the occupant
+    sinks in and pulls with T0, so that T0 is the tension of the installed belt.
     """
     s = p[o + 4]
-    stretch = d * s - p[o + 2]
+    if aux[ao] > 0.0:
+        return p[o + 3] * s
+    stretch = (d - st[so]) * s - p[o + 2]
     if p[o + 3] + p[o] * stretch <= 0.0:
         return 0.0
     tension = p[o + 3] + p[o] * stretch + p[o + 1] * rate * s
@@ -86,8 +90,8 @@ def belt(p, o, d, rate):
 
 
 @njit(cache=True, error_model="numpy")
-def belt_stored(p, o, d):
-    stretch = d * p[o + 4] - p[o + 2]
+def belt_stored(p, o, d, st, so):
+    stretch = (d - st[so]) * p[o + 4] - p[o + 2]
     k, t0 = p[o], p[o + 3]
     if t0 + k * stretch <= 0.0:
         return 0.0
@@ -130,14 +134,14 @@ def law_force(law, p, o, d, rate, st, so, aux, ao):
     if law == QLV:
         return qlv(p, o, d, st, so, aux, ao)
     if law == BELT:
-        return belt(p, o, d, rate)
+        return belt(p, o, d, rate, st, so, aux, ao)
     if law == NONLINEAR_SPRING:
         return nonlinear_spring(p, o, d, rate)
     return math.nan
 
 
 @njit(cache=True, error_model="numpy")
-def law_stored(law, p, o, d, f):
+def law_stored(law, p, o, d, f, st, so):
     """Recoverable elastic energy of an element, J."""
     if law == SPRING_DAMPER:
         return 0.5 * p[o] * d * d
@@ -152,7 +156,7 @@ def law_stored(law, p, o, d, f):
         # the foam's recoverable energy: its long-time elastic law G∞·Fe
         return p[o + el.QLV_G_INF] * el.qlv_elastic_energy(d - p[o + QLV_GAP], p, o)
     if law == BELT:
-        return belt_stored(p, o, d)
+        return belt_stored(p, o, d, st, so)
     if law == NONLINEAR_SPRING:
         return 0.5 * p[o] * d * d + 0.25 * p[o + 1] * d * d * d * d
     return math.nan

@@ -310,6 +310,8 @@ def _run_one(mass, params, bp, start, settle_steps, trans, ends_raw, levers, law
         hs = h * SETTLE_SUBSTEPS
         for e in range(n_el):
             laws.law_aux(law[e], params, e * laws.N_PARAM, hs, aux, e * laws.N_AUX)
+            if law[e] == laws.BELT:
+                aux[e * laws.N_AUX] = 1.0  # belts pull with their pretension while settling
         keep = 1.0 - SETTLE_DAMPING_PER_S * hs
         _forces(u, v, ends, levers, law, params, state, aux, d, f, a, inv, trans, 0.0,
                 n_el, n_dof, no_work, 0.0)
@@ -322,7 +324,10 @@ def _run_one(mass, params, bp, start, settle_steps, trans, ends_raw, levers, law
             for i in range(n_dof):
                 v[i] = hv[i] + 0.5 * hs * a[i]
         for e in range(n_el):
-            stored0[e] = laws.law_stored(law[e], params, e * laws.N_PARAM, d[e], f[e])
+            if law[e] == laws.BELT:
+                state[e * laws.N_STATE] = d[e]  # the settled belt: tension T0 here
+            stored0[e] = laws.law_stored(law[e], params, e * laws.N_PARAM, d[e], f[e], state,
+                                         e * laws.N_STATE)
     for e in range(n_el):
         laws.law_aux(law[e], params, e * laws.N_PARAM, h, aux, e * laws.N_AUX)
     start_u, start_v, held_u, hold_steps = start[0], start[1], start[2], int(start[3])
@@ -381,7 +386,8 @@ def _run_one(mass, params, bp, start, settle_steps, trans, ends_raw, levers, law
         stored = 0.0
         total_work = 0.0
         for e in range(n_el):
-            st = laws.law_stored(law[e], params, e * laws.N_PARAM, d[e], f[e])
+            st = laws.law_stored(law[e], params, e * laws.N_PARAM, d[e], f[e], state,
+                                 e * laws.N_STATE)
             stored += st
             total_work += work[e] + stored0[e]
             if full:
