@@ -134,7 +134,9 @@ def test_a_new_cfc_class_applies_from_the_next_test(rclpy_context, short_test):
         changed = []
 
         def step() -> bool:
-            if set_during is not None and not changed and sim.published_blocks > 30:
+            # set while the filter runs the test (its streams exist), not merely once the
+            # simulator has published: blocks may still be on their way to the filter
+            if set_during is not None and not changed and cfc.streams:
                 changed.append(_set(cfc, "cfc", set_during))
             return sim.finished and cfc.progress.complete and not cfc.streams
         assert spin_until(ctx, [cfc, sim], step, 60), test_id

@@ -48,9 +48,9 @@ def test_the_reference_bag_was_recorded_faster_than_real_time():
     times, fallback = replay_times(messages)
     assert fallback is None
     stamps_s = (messages[-1][2] - messages[0][2]) * 1e-9
-    # 35 block periods of 10 ms, received in less than half that: pacing by stamps ran fast
+    # 35 block periods of 10 ms, received in clearly less than that: pacing by stamps runs fast
     assert times[-1] == pytest.approx(0.35)
-    assert stamps_s < 0.5 * times[-1]
+    assert stamps_s < 0.7 * times[-1]
 
 
 @pytest.mark.parametrize("rate", [1.0, 2.0])

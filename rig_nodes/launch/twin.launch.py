@@ -4,7 +4,7 @@ test, ending by itself once the recorder has closed the bag, as `rigtwin demo` d
 
     ros2 launch rig_nodes twin.launch.py output:=/tmp/test1
     ros2 launch rig_nodes twin.launch.py reference:=bags/drop-3m05-as-tested output:=/tmp/t2 \\
-        transport:=frames overrides:="['elements.seat_ea.rate_factor=1.0']" foxglove_port:=8765
+        transport:=frames overrides:="['elements.seat_ea.installation_factor=1.0']" foxglove_port:=8765
 
 The node parameters come from rig_nodes.nodes.graph.twin_processes, the one list of what the
 nodes of a twin must agree on. Each node is started as `ros2 run` would start it (the executable

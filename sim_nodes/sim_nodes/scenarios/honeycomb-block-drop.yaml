@@ -10,6 +10,8 @@ base:
   motion: drop
   height_m: 0.5             # assumed: drop height (the study's is not given; 330 J < the block's 570 J capacity)
   armed_lead_s: 1.0         # assumed: rig armed 1 s before release
+specimen:
+  cells: 43.307             # published: one column's cross-section, 5.5 kN / 127 N per cell
 bodies:
   impactor: {mass_kg: 68.0}  # published: 68 kg drop mass
 elements:
@@ -19,7 +21,7 @@ elements:
     from: base
     to: impactor
     stiffness_npm: 5.0e+6     # assumed: as the drop-3m05 columns
-    peak_n: 6536.0            # calibrated: as the drop-3m05 columns
+    peak_n: 6600.0            # assumed: as the drop-3m05 columns
     plateau_n: 5500.0         # published: 127 N/cell dynamic plateau x 43.3 cells (5.5 kN column sizing)
     plateau_rise_n: 0.0       # assumed: as the drop-3m05 columns
     peak_decay_m: 0.005       # assumed: as the drop-3m05 columns

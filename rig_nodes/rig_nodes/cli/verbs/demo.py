@@ -16,11 +16,10 @@ NAME = "demo"
 HELP = "run the live graph on drop-3m05 and report"
 SCENARIO = "drop-3m05"
 FOXGLOVE_PORT = 8765  # Foxglove's usual WebSocket port
+# The twin the demo compares with the as-tested bag: the seat absorber at its 11 kN sizing,
+# without the installation factor (1.12) that gave the 12.3 kN the test measured
+DESIGN_VALUE_OVERRIDES = ("elements.seat_ea.installation_factor=1.0",)
 # the repository's bags/ (env.sh sets RIGTWIN_ROOT; the source tree's when run from it)
-# The twin the demo compares with the as-tested bag: the seat absorber at its 11 kN sizing
-# (the scenario is calibrated to the 12.3 kN the test measured). NOTE: this override path
-# belongs to the solver's scenario schema and may change with the solver being rebuilt.
-DESIGN_VALUE_OVERRIDES = ("elements.seat_ea.rate_factor=1.0",)
 REFERENCE_BAG = (Path(os.environ.get("RIGTWIN_ROOT", Path(__file__).resolve().parents[4]))
                  / "bags" / "drop-3m05-as-tested")
 
