@@ -10,10 +10,24 @@ from __future__ import annotations
 import argparse
 import sys
 
-from rig_nodes.cli.verbs import channels, compare, criteria, demo, export, import_, scenarios, simulate
+from rig_nodes.cli.verbs import (
+    calibrate,
+    channels,
+    compare,
+    criteria,
+    demo,
+    export,
+    fit_cushion,
+    import_,
+    optimize,
+    scatter,
+    scenarios,
+    simulate,
+)
 from rig_nodes.cli.verbs import filter as filter_verb
 
-VERBS = (channels, scenarios, simulate, filter_verb, criteria, demo, compare, import_, export)
+VERBS = (channels, scenarios, simulate, filter_verb, criteria, demo, compare, import_, export,
+         fit_cushion, calibrate, scatter, optimize)
 EXIT_USAGE = 2
 
 

@@ -1,0 +1,45 @@
+"""Throughput of the design loops: drop-3m05 designs evaluated per wall second by the
+optimiser's batch problem (each design: one full run, its CFC filtering and all criteria),
+in this process and on a 2-worker local Dask cluster."""
+from __future__ import annotations
+
+import json
+import time
+
+import numpy as np
+
+from rig_nodes.core.design.evaluation import Evaluator
+from rig_nodes.core.design.optimize import DesignProblem
+from rig_nodes.core.design.parallel import evaluation_mapper
+from rig_nodes.core.design.spec import Tie, parse_bound, parse_constraint
+
+
+def _problem(mapper) -> DesignProblem:
+    evaluator = Evaluator("drop-3m05", ("seat.ea.rate_factor=1.0",),
+                          (Tie("seat.ea.peak_n", "seat.ea.plateau_n"),), keep=())
+    return DesignProblem([evaluator], [parse_bound("seat.ea.plateau_n=7000:12000")],
+                         "lumbar_compression_peak", [parse_constraint("seat_stroke_max<=0.125")],
+                         mapper)
+
+
+def _rate(mapper, designs: int) -> float:
+    problem = _problem(mapper)
+    problem(np.array([[0.5]]))  # warm-up (JIT cache, worker imports)
+    units = np.linspace(0.0, 1.0, designs)[:, None]
+    start = time.perf_counter()
+    problem(units)
+    return designs / (time.perf_counter() - start)
+
+
+def run(designs: int = 40) -> dict[str, float]:
+    """``optimize_evals_per_s``: designs per wall second in this process;
+    ``optimize_evals_per_s_dask2``: the same on a LocalCluster of 2 worker processes."""
+    with evaluation_mapper(workers=0) as mapper:
+        local = _rate(mapper, designs)
+    with evaluation_mapper(workers=2) as mapper:
+        dask2 = _rate(mapper, designs)
+    return {"optimize_evals_per_s": local, "optimize_evals_per_s_dask2": dask2}
+
+
+if __name__ == "__main__":
+    print(json.dumps(run()))

@@ -1,0 +1,76 @@
+"""Where design evaluations run: Dask ``distributed`` (a LocalCluster of worker processes by
+default, or a running scheduler at ``tcp://HOST:PORT``), or in this process.
+
+:func:`evaluation_mapper` yields ``mapper(fn, items) -> list`` that returns results in the order
+of ``items``. Every random draw of a design loop happens in the calling process before the
+points are handed out, and each point's evaluation is deterministic, so the same seed gives the
+same results on one process, a LocalCluster or a remote cluster.
+"""
+from __future__ import annotations
+
+import contextlib
+import os
+from collections.abc import Callable, Iterable, Iterator
+
+Mapper = Callable[[Callable, Iterable], list]
+
+
+def _serial(fn: Callable, items: Iterable) -> list:
+    return [fn(item) for item in items]
+
+
+def default_workers() -> int:
+    return max(1, min(2, os.cpu_count() or 1))
+
+
+@contextlib.contextmanager
+def evaluation_mapper(scheduler: str | None = None, workers: int | None = None,
+                      progress: Callable[[int, int], None] | None = None) -> Iterator[Mapper]:
+    """A mapper for one design loop.
+
+    ``scheduler``: address of a running Dask scheduler (its workers need rigtwin importable);
+    else ``workers`` (default: up to 2) worker processes of a LocalCluster started here and
+    closed at the end; ``workers=0`` runs everything in this process without Dask.
+    ``progress(done, total)`` is called as results come back.
+    """
+    if scheduler is None and workers == 0:
+        def local(fn: Callable, items: Iterable) -> list:
+            items = list(items)
+            out = []
+            for item in items:
+                out.append(fn(item))
+                if progress:
+                    progress(len(out), len(items))
+            return out
+        yield local
+        return
+
+    import dask
+    from distributed import Client, LocalCluster, as_completed
+
+    with contextlib.ExitStack() as stack:
+        if scheduler is not None:
+            client = stack.enter_context(Client(scheduler, timeout="10s"))
+        else:
+            n = workers or default_workers()
+            # the worker processes must not each spread over every core, nor pick a port that a
+            # colleague's cluster holds: threads 1 per worker, dashboard off, random ports
+            with dask.config.set({"distributed.worker.daemon": False}):
+                cluster = stack.enter_context(LocalCluster(
+                    n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
+                    scheduler_port=0, silence_logs=40,
+                    env={"OMP_NUM_THREADS": "1", "NUMBA_NUM_THREADS": "1",
+                         "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}))
+            client = stack.enter_context(Client(cluster))
+
+        def mapper(fn: Callable, items: Iterable) -> list:
+            items = list(items)
+            if not items:
+                return []
+            futures = client.map(fn, items, pure=False)
+            if progress:
+                for done, _ in enumerate(as_completed(futures), start=1):
+                    progress(done, len(items))
+            return client.gather(futures)
+
+        yield mapper

@@ -1,0 +1,65 @@
+"""The searches every design loop shares: a bounded global search (scipy's differential
+evolution, candidates evaluated a generation at a time through a batch evaluator) followed by
+a local refinement, on coordinates scaled to the unit box.
+
+A batch objective takes an (S, n) array of unit-box points and returns S values; it is the
+only way the searches reach the solver, so a batch is one call to the evaluation layer (one
+Dask map, later one batch-kernel run).
+"""
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from rig_nodes.core.design.spec import Bound
+
+BatchFn = Callable[[np.ndarray], np.ndarray]
+
+
+def to_unit(bounds: Sequence[Bound], x: np.ndarray) -> np.ndarray:
+    lo = np.array([b.low for b in bounds])
+    hi = np.array([b.high for b in bounds])
+    return (np.asarray(x, float) - lo) / (hi - lo)
+
+
+def from_unit(bounds: Sequence[Bound], u: np.ndarray) -> np.ndarray:
+    lo = np.array([b.low for b in bounds])
+    hi = np.array([b.high for b in bounds])
+    return lo + np.clip(np.asarray(u, float), 0.0, 1.0) * (hi - lo)
+
+
+@dataclass
+class History:
+    """Best value after each generation / iteration, and the number of evaluations."""
+
+    best: list[float] = field(default_factory=list)
+    phase: list[str] = field(default_factory=list)
+    evaluations: int = 0
+
+    def record(self, value: float, phase: str) -> None:
+        self.best.append(float(value))
+        self.phase.append(phase)
+
+    def to_dict(self) -> dict:
+        return {"best": self.best, "phase": self.phase, "evaluations": self.evaluations}
+
+
+def central_jacobian(fn: BatchFn, u: np.ndarray, step: float = 1e-3) -> tuple[np.ndarray, np.ndarray]:
+    """(f(u), ∂f/∂u) of a vector-valued batch function, one batch of 2n+1 points; steps stay
+    inside the unit box (one-sided at a bound)."""
+    n = u.size
+    points = [u]
+    for i in range(n):
+        for sign in (+1, -1):
+            p = u.copy()
+            p[i] = np.clip(p[i] + sign * step, 0.0, 1.0)
+            points.append(p)
+    values = fn(np.array(points))
+    f0 = values[0]
+    jac = np.empty((np.size(f0), n))
+    for i in range(n):
+        up, down = points[1 + 2 * i][i], points[2 + 2 * i][i]
+        jac[:, i] = (values[1 + 2 * i] - values[2 + 2 * i]) / (up - down)
+    return f0, jac

@@ -1,0 +1,95 @@
+"""Optimisation: a known optimum of an analytic toy problem through the same optimiser, seed
+reproducibility, and a short drop-3m05 design whose optimum `rigtwin simulate` reproduces."""
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from rig_nodes.cli.main import main
+from rig_nodes.core.design.optimize import optimise
+from rig_nodes.core.design.spec import SpecError, parse_bound, parse_constraint
+
+
+def toy(units: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """min (x − 0.3)² + (y − 0.7)²  s.t.  x + y ≥ 1.2: optimum (0.4, 0.8), value 0.02."""
+    x, y = units[:, 0], units[:, 1]
+    return (x - 0.3) ** 2 + (y - 0.7) ** 2, (x + y - 1.2)[:, None]
+
+
+def test_known_optimum_of_a_constrained_toy_problem():
+    result = optimise(toy, 2, 1, maxiter=30, popsize=10, seed=1)
+    assert result.feasible
+    np.testing.assert_allclose(result.u, [0.4, 0.8], atol=2e-3)
+    assert result.objective == pytest.approx(0.02, abs=1e-4)
+    assert result.margins[0] >= -1e-9
+    # the local refinement does not make the global result worse
+    assert result.objective <= result.global_best + 1e-12
+
+
+def test_unconstrained_toy_and_seed_reproducibility():
+    def bowl(u):
+        return np.sum((u - 0.25) ** 2, axis=1), np.zeros((u.shape[0], 0))
+    a = optimise(bowl, 3, 0, maxiter=10, popsize=6, seed=4)
+    b = optimise(bowl, 3, 0, maxiter=10, popsize=6, seed=4)
+    np.testing.assert_array_equal(a.u, b.u)
+    np.testing.assert_allclose(a.u, 0.25, atol=1e-4)
+
+
+def test_constraint_specs():
+    c = parse_constraint("chest_az_peak<=60")
+    assert (c.criterion, c.op, c.limit) == ("chest_az_peak", "<=", 60.0)
+    assert c.margin(50.0) == 10.0
+    assert parse_constraint("dri>=1").margin(0.5) == -0.5
+    with pytest.raises(SpecError):
+        parse_constraint("chest<60")
+    with pytest.raises(SpecError):
+        parse_bound("a=2:1")
+
+
+DROP_ARGS = ["--minimize", "lumbar_compression_peak",
+             "--constraint", "seat_stroke_max<=0.125", "--constraint", "subfloor_stroke_max<=0.125",
+             "--vary", "seat.ea.plateau_n=7000:12000", "--vary", "subfloor.columns.plateau_n=4500:6500",
+             "--tie", "seat.ea.peak_n=seat.ea.plateau_n",
+             "--tie", "subfloor.columns.peak_n=subfloor.columns.plateau_n",
+             "--set", "seat.ea.rate_factor=1.0", "--set", "record.duration_s=0.12",
+             "--maxiter", "3", "--popsize", "4", "--local-iterations", "3", "--workers", "0"]
+
+
+def test_drop_design_optimum_is_reproduced_by_simulate(tmp_path, capsys):
+    out = tmp_path / "opt"
+    assert main(["optimize", "drop-3m05", *DROP_ARGS, "--out", str(out), "--json"]) == 0
+    payload = json.loads(capsys.readouterr().out)
+    optimum = payload["optimum"]
+    assert optimum["feasible"]
+    assert all(m["met"] for m in optimum["constraint_margins"])
+    base = payload["baseline"]["objective"]["worst_case"]
+    best = optimum["objective"]["worst_case"]
+    assert best < base
+    written = (out / "optimum-0-drop-3m05.txt").read_text().split()
+    assert written == optimum["cases"][0]["overrides"]
+    sim = tmp_path / "sim"
+    assert main(["simulate", "drop-3m05", *[a for o in written for a in ("--set", o)],
+                 "--format", "csv", "--out", str(sim)]) == 0
+    capsys.readouterr()
+    report = json.loads((sim / "report.json").read_text())
+    assert report["criteria"] == optimum["cases"][0]["criteria"]
+    lumbar = next(c for c in report["criteria"] if c["name"] == "lumbar_compression_peak")
+    assert lumbar["value"] == best
+
+
+@pytest.mark.parametrize("extra, words", [
+    (["--minimize", "no_such", "--vary", "seat.ea.plateau_n=9000:12000"], ("unknown criterion",)),
+    (["--minimize", "dri", "--vary", "seat.ea.plateau_n=12000:9000"], ("below HIGH",)),
+    (["--minimize", "dri", "--vary", "seat.ea.plateau_n=9000:12000", "--constraint", "dri<"],
+     ("malformed",)),
+    (["--minimize", "dri", "--vary", "nope.x=1:2"], ("unknown key",)),
+])
+def test_optimize_bad_input_is_one_line(tmp_path, capsys, extra, words):
+    code = main(["optimize", "drop-3m05", *extra, "--workers", "0", "--out", str(tmp_path / "o")])
+    err = capsys.readouterr().err
+    assert code == 2 and len(err.strip().splitlines()) == 1 and "Traceback" not in err
+    for w in words:
+        assert w in err, err
+    assert not (tmp_path / "o").exists()
