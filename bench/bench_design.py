@@ -24,7 +24,7 @@ def _problem(mapper) -> DesignProblem:
 
 def _rate(mapper, designs: int) -> float:
     problem = _problem(mapper)
-    problem(np.array([[0.5]]))  # warm-up (JIT cache, worker imports)
+    problem(np.linspace(0.1, 0.9, 8)[:, None])  # warm-up: JIT cache and imports of every worker
     units = np.linspace(0.0, 1.0, designs)[:, None]
     start = time.perf_counter()
     problem(units)

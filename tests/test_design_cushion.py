@@ -143,12 +143,17 @@ def test_fit_cushion_writes_a_scenario_ready_file(tmp_path, capsys):
 
     tests, held = synthetic_tests(seed=5)
     paths = _write_tests(tmp_path, tests)
+    (held_path,) = _write_tests(tmp_path, [held])
     out = tmp_path / "fit"
     code = main(["fit-cushion", *map(str, paths), "--out", str(out), "--thickness-m", "0.05",
-                 "--area-m2", "0.0322580", "--seat-area-m2", "0.0645160", "--json"])
+                 "--area-m2", "0.0322580", "--seat-area-m2", "0.0645160",
+                 "--validate", str(held_path), "--json"])
     assert code == 0
     summary = json.loads(capsys.readouterr().out)
-    assert {r["test"] for r in summary["tests"]} == {t.name for t in tests}
+    roles = {r["test"]: r["role"] for r in summary["tests"]}
+    assert roles == {**{t.name: "fit" for t in tests}, held.name: "held out"}
+    held_row = next(r for r in summary["tests"] if r["test"] == held.name)
+    assert held_row["qlv"]["iso18571_r"] >= 0.9
     document = yaml.safe_load((out / "cushion.yaml").read_text())
     assert document["format"] == cu.FILE_FORMAT
     assert document["area_scale"] == pytest.approx(2.0)
@@ -157,7 +162,7 @@ def test_fit_cushion_writes_a_scenario_ready_file(tmp_path, capsys):
     assert seat.elastic.exponential_a_n == pytest.approx(2.0 * specimen.elastic.exponential_a_n)
     assert specimen.elastic.exponential_a_n == pytest.approx(400.0, rel=TOLERANCE["a"])
     assert sorted(p.name for p in (out / "plots").iterdir()) == sorted(f"{t.name}.png"
-                                                                       for t in tests)
+                                                                       for t in tests + [held])
     # the cushion section drops into the scenario's cushion section as it is
     section = document["cushion"]
     overrides = [f"cushion.thickness_m={section['thickness_m']!r}"]

@@ -93,3 +93,28 @@ def test_optimize_bad_input_is_one_line(tmp_path, capsys, extra, words):
     for w in words:
         assert w in err, err
     assert not (tmp_path / "o").exists()
+
+
+def test_cases_take_the_worst_case_of_the_objective(tmp_path, capsys):
+    import yaml
+
+    from sim_nodes.solver import load_scenario
+
+    data = load_scenario("drop-3m05").to_dict()
+    data["name"] = "drop-2m50"
+    data["drop"]["height_m"] = 2.5
+    other = tmp_path / "drop-2m50.yaml"
+    other.write_text(yaml.safe_dump(data))
+    out = tmp_path / "opt"
+    args = [a if a != "3" else "1" for a in DROP_ARGS]  # one generation, one SLSQP iteration
+    assert main(["optimize", "drop-3m05", *args, "--cases", str(other), "--out", str(out),
+                 "--json"]) == 0
+    payload = json.loads(capsys.readouterr().out)
+    assert payload["cases"] == ["drop-3m05", str(other)]
+    for side in ("baseline", "optimum"):
+        peaks = [next(c["value"] for c in case["criteria"] if c["name"] == "lumbar_compression_peak")
+                 for case in payload[side]["cases"]]
+        assert len(peaks) == 2 and peaks[0] != peaks[1]
+        assert payload[side]["objective"]["worst_case"] == max(peaks)
+    assert len(payload["optimum"]["constraint_margins"]) == 4
+    assert (out / "optimum-1-drop-2m50.txt").is_file()

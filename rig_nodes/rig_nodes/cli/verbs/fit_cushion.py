@@ -26,6 +26,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--cover", type=Path, default=None,
                    help="a cover's parameter file (from an earlier fit-cushion): the written "
                         "law is the cover on this foam, two layers in series")
+    p.add_argument("--validate", nargs="+", type=Path, default=[], metavar="HELD_OUT",
+                   help="held-out tests (same CSV form): predicted and rated, not fitted")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
 
 
@@ -48,10 +50,11 @@ def run(args: argparse.Namespace) -> int:
     if not 1 <= args.terms <= 6:
         raise ValueError(f"--terms must be 1..6, got {args.terms}")
     ensure_new_output(args.out)
-    names = [p.stem for p in args.data]
+    names = [p.stem for p in list(args.data) + list(args.validate)]
     if len(set(names)) != len(names):
-        raise ValueError("two DATA files share one name")
+        raise ValueError("two test files share one name")
     tests = [cu.read_test_csv(p) for p in args.data]
+    held_out = [cu.read_test_csv(p) for p in args.validate]
     cover = cu.read_cushion_file(args.cover) if args.cover else None
     area = args.area_m2 or cu.INDENTER_AREA_M2
     scale = (args.seat_area_m2 / area) if args.seat_area_m2 else 1.0
@@ -60,11 +63,12 @@ def run(args: argparse.Namespace) -> int:
     regression = cu.fit_regression(tests)
     rows = []
     predictions = []
-    for test in tests:
+    for test in tests + held_out:
         qlv = fit.law.force(test.t, test.delta)
         reg = regression.force(test.delta, test.rate)
         predictions.append((qlv, reg))
-        rows.append({"test": test.name, "kind": test.kind, "samples": int(test.t.size),
+        rows.append({"test": test.name, "role": "fit" if test in tests else "held out",
+                     "kind": test.kind, "samples": int(test.t.size),
                      "peak_force_n": float(test.force.max()),
                      "peak_deflection_m": float(test.delta.max()),
                      "qlv": cu.goodness(test, qlv).to_dict(),
@@ -94,10 +98,10 @@ def run(args: argparse.Namespace) -> int:
                                                                width=100))
         plots = tmp / "plots"
         plots.mkdir()
-        for test, (qlv, reg), row in zip(tests, predictions, rows, strict=True):
+        for test, (qlv, reg), row in zip(tests + held_out, predictions, rows, strict=True):
             plot_cushion_test(plots / f"{test.name}.png", test.name, test.t, test.delta,
                               test.force, qlv, reg,
-                              f"({test.kind}; QLV R² {row['qlv']['r2']:.4f})")
+                              f"({row['role']}, {test.kind}; QLV R² {row['qlv']['r2']:.4f})")
         from rig_nodes.report.json_report import write_json
 
         write_json(tmp / "fit.json", {"cushion_file": "cushion.yaml", **document})
@@ -112,12 +116,12 @@ def run(args: argparse.Namespace) -> int:
               f"D {law.elastic.densification_n:.4g} N; g_inf {law.prony.g_inf:.4f}, "
               + ", ".join(f"g{i + 1} {g:.4f} tau{i + 1} {t * 1e3:.3g} ms" for i, (g, t) in
                           enumerate(zip(law.prony.weights, law.prony.tau_s, strict=True))))
-        print(f"{'test':<24}{'kind':<9}{'QLV R²':>9}{'NRMSE':>8}{'ISO R':>7}"
+        print(f"{'test':<24}{'role':<10}{'kind':<9}{'QLV R²':>9}{'NRMSE':>8}{'ISO R':>7}"
               f"{'poly R²':>9}{'NRMSE':>8}")
         for r in rows:
             q, g = r["qlv"], r["regression"]
             iso = "-" if q["iso18571_r"] is None else f"{q['iso18571_r']:.3f}"
-            print(f"{r['test']:<24}{r['kind']:<9}{q['r2']:>9.4f}{q['nrmse']:>8.4f}{iso:>7}"
+            print(f"{r['test']:<24}{r['role']:<10}{r['kind']:<9}{q['r2']:>9.4f}{q['nrmse']:>8.4f}{iso:>7}"
                   f"{g['r2']:>9.4f}{g['nrmse']:>8.4f}")
         print(f"wrote {args.out / 'cushion.yaml'} (contact area scale {scale:.4g})")
     return 0

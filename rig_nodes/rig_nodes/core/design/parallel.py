@@ -53,11 +53,12 @@ def evaluation_mapper(scheduler: str | None = None, workers: int | None = None,
             client = stack.enter_context(Client(scheduler, timeout="10s"))
         else:
             n = workers or default_workers()
-            # the worker processes must not each spread over every core, nor pick a port that a
-            # colleague's cluster holds: threads 1 per worker, dashboard off, random ports
+            # the worker processes must not each spread over every core, nor pick a port that
+            # another cluster holds: one thread per worker, no dashboards, random loopback ports
             with dask.config.set({"distributed.worker.daemon": False}):
                 cluster = stack.enter_context(LocalCluster(
-                    n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
+                    n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1",
+                    dashboard_address=None, worker_dashboard_address=None,
                     scheduler_port=0, silence_logs=40,
                     env={"OMP_NUM_THREADS": "1", "NUMBA_NUM_THREADS": "1",
                          "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}))
