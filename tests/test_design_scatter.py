@@ -117,3 +117,20 @@ def test_scatter_bad_input_is_one_line(tmp_path, capsys, extra, words):
     for w in words:
         assert w in err, err
     assert not (tmp_path / "o").exists()
+
+
+def test_same_seed_same_results_through_a_scheduler_address(tmp_path, capsys):
+    from distributed import LocalCluster
+
+    here, p_here = _scatter(tmp_path, "here", 0, capsys, runs=4)
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
+                      dashboard_address=None, worker_dashboard_address=None,
+                      silence_logs=50) as cluster:
+        out = tmp_path / "remote"
+        code = main(["scatter", "drop-3m05", *VARY, "--runs", "4", "--seed", "7",
+                     "--channels", "lumbar_fz,seat_stroke", "--scheduler",
+                     cluster.scheduler_address, "--out", str(out), "--json"])
+        assert code == 0
+        p_remote = json.loads(capsys.readouterr().out)
+    assert p_remote == p_here
+    assert (out / "runs.csv").read_bytes() == (here / "runs.csv").read_bytes()

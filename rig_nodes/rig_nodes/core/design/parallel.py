@@ -9,6 +9,7 @@ same results on one process, a LocalCluster or a remote cluster.
 from __future__ import annotations
 
 import contextlib
+import logging
 import os
 from collections.abc import Callable, Iterable, Iterator
 
@@ -59,7 +60,7 @@ def evaluation_mapper(scheduler: str | None = None, workers: int | None = None,
                 cluster = stack.enter_context(LocalCluster(
                     n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1",
                     dashboard_address=None, worker_dashboard_address=None,
-                    scheduler_port=0, silence_logs=40,
+                    scheduler_port=0, silence_logs=logging.CRITICAL,
                     env={"OMP_NUM_THREADS": "1", "NUMBA_NUM_THREADS": "1",
                          "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}))
             client = stack.enter_context(Client(cluster))

@@ -1,0 +1,76 @@
+"""The design loops' one interface to the solver: overrides, ties, refused designs, and the
+same outcome through the in-process and the Dask mapper; every design verb refuses to
+overwrite its output."""
+from __future__ import annotations
+
+import pytest
+
+from rig_nodes.cli.main import main
+from rig_nodes.core.design.evaluation import Evaluator, evaluate_batch
+from rig_nodes.core.design.spec import SpecError, Tie, parse_bound
+
+SHORT = ("record.duration_s=0.08",)
+
+
+def test_ties_follow_their_source_in_the_base_ratio():
+    ev = Evaluator("drop-3m05", SHORT, (Tie("seat.ea.peak_n", "seat.ea.plateau_n"),))
+    overrides = ev.overrides({"seat.ea.plateau_n": 22000.0})
+    assert overrides[0] == SHORT[0]
+    assert "seat.ea.plateau_n=22000.0" in overrides
+    peak = float(next(o for o in overrides if o.startswith("seat.ea.peak_n=")).split("=")[1])
+    assert peak == pytest.approx(2.0 * 12111.0)
+
+
+def test_a_refused_design_is_an_outcome_not_an_exception():
+    ev = Evaluator("drop-3m05", SHORT)
+    outcome = ev({"seat.ea.plateau_n": 20000.0})  # above its initiation peak: the law refuses
+    assert outcome.error and "peak" in outcome.error
+    with pytest.raises(ValueError):
+        outcome.criterion("dri")
+
+
+def test_outcome_matches_what_simulate_reports(tmp_path):
+    import json
+
+    ev = Evaluator("drop-3m05", SHORT, keep=("lumbar_fz",))
+    outcome = ev({"seat.ea.plateau_n": 10500.0})
+    assert list(outcome.channels.channels) == ["lumbar_fz"]
+    out = tmp_path / "sim"
+    assert main(["simulate", "drop-3m05", *[a for o in outcome.overrides for a in ("--set", o)],
+                 "--format", "csv", "--out", str(out)]) == 0
+    report = json.loads((out / "report.json").read_text())
+    assert {c["name"]: c["value"] for c in report["criteria"]} == outcome.criteria
+
+
+def test_unknown_paths_and_non_numbers_are_refused():
+    with pytest.raises(SpecError, match="unknown key"):
+        Evaluator("drop-3m05").check(["seat.ea.nothing"])
+    with pytest.raises(SpecError, match="not a numeric"):
+        Evaluator("drop-3m05").check(["name"])
+    with pytest.raises(SpecError, match="unknown scenario"):
+        Evaluator("no-such-scenario").check([])
+    assert parse_bound("a=1:2.5").high == 2.5
+
+
+def test_batch_keeps_the_order_of_its_points():
+    ev = Evaluator("drop-3m05", SHORT, keep=())
+    points = [{"seat.ea.plateau_n": v} for v in (9000.0, 11000.0, 10000.0)]
+    outcomes = evaluate_batch(ev, points)
+    assert [o.overrides[-1] for o in outcomes] == [f"seat.ea.plateau_n={v['seat.ea.plateau_n']!r}"
+                                                  for v in points]
+
+
+@pytest.mark.parametrize("argv", [
+    ["calibrate", "drop-3m05", "bags/drop-3m05-as-tested", "--vary",
+     "seat.ea.plateau_n=9000:15000", "--channels", "seat_stroke"],
+    ["scatter", "drop-3m05", "--vary", "seat.ea.plateau_n=normal(11000,10)", "--runs", "3"],
+    ["optimize", "drop-3m05", "--minimize", "dri", "--vary", "seat.ea.plateau_n=9000:11500"],
+])
+def test_design_verbs_refuse_an_existing_output(tmp_path, capsys, argv):
+    out = tmp_path / "exists"
+    out.mkdir()
+    (out / "keep.txt").write_text("mine")
+    code = main([*argv, "--workers", "0", "--out", str(out)])
+    err = capsys.readouterr().err
+    assert code == 2 and len(err.strip().splitlines()) == 1 and "refusing to overwrite" in err
+    assert (out / "keep.txt").read_text() == "mine"
