@@ -200,3 +200,52 @@ def test_fit_cushion_bad_input_is_one_line(tmp_path, capsys, problem, words):
     for w in words:
         assert w in err
     assert problem == "exists" or not out.exists()
+
+
+def test_polynomial_elastic_law_round_trip():
+    true = QlvLaw(ElasticLaw(0.05, 0.0, 0.0, (2.0e4, 3.0e5, 2.0e7), 80.0, 0.95),
+                  Prony(0.4, (0.35, 0.25), (0.003, 0.08)))
+    rng = np.random.default_rng(2)
+    tests = []
+    for v in (0.001, 0.1, 1.0, 4.0):
+        t = np.linspace(0, 0.035 / v, 1500)
+        f = true.force(t, v * t)
+        tests.append(cu.CushionTest(f"r{v}", t, v * t, f + rng.normal(0, 0.01 * f.max(), f.size)))
+    fit = cu.fit_qlv(tests, 0.05, "polynomial")
+    e, p = fit.law.elastic, fit.law.prony
+    assert e.exponential_a_n == 0.0
+    assert e.polynomial_coefficients[0] == pytest.approx(2.0e4, rel=0.05)
+    assert p.g_inf == pytest.approx(0.4, abs=0.02)
+    assert p.tau_s[1] == pytest.approx(0.08, rel=0.15)
+    t, d, _ = drop_response(true, 10.0, 2.5, 0.08)
+    held = cu.CushionTest("drop", t, d, true.force(t, d))
+    assert cu.goodness(held, fit.law.force(t, d)).iso_r >= 0.9
+
+
+def test_fit_cushion_cover_on_foam_writes_the_stack(tmp_path, capsys):
+    cover_law = QlvLaw(ElasticLaw(0.0127, 2000.0, 200.0, (0, 0, 0), 50.0, 0.95), TRUE.prony)
+    rng = np.random.default_rng(4)
+    cover_tests = []
+    for v in (0.001, 0.5, 3.0):
+        t = np.linspace(0.0, 0.009 / v, 800)
+        f = cover_law.force(t, v * t)
+        cover_tests.append(cu.CushionTest(f"cover-{v:g}", t, v * t,
+                                          f + rng.normal(0, 0.005 * f.max(), f.size)))
+    cover_dir = tmp_path / "cover"
+    cover_dir.mkdir()
+    assert main(["fit-cushion", *map(str, _write_tests(cover_dir, cover_tests)), "--thickness-m",
+                 "0.0127", "--out", str(tmp_path / "cover-fit")]) == 0
+    foam_dir = tmp_path / "foam"
+    foam_dir.mkdir()
+    tests, _ = synthetic_tests()
+    out = tmp_path / "stack"
+    assert main(["fit-cushion", *map(str, _write_tests(foam_dir, tests)), "--thickness-m", "0.05",
+                 "--cover", str(tmp_path / "cover-fit" / "cushion.yaml"), "--out", str(out)]) == 0
+    capsys.readouterr()
+    stack = cu.read_cushion_file(out / "cushion.yaml")
+    assert stack.elastic.thickness_m == pytest.approx(0.0627)
+    # at a slow compression the stack is softer than the foam alone (deflections add)
+    t = np.linspace(0, 20.0, 400)
+    d = 0.001 * t
+    assert np.all(stack.force(t, d)[50:] < TRUE.force(t, d)[50:])
+    assert "series" in yaml.safe_load((out / "cushion.yaml").read_text())["description"]
