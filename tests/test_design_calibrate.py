@@ -72,6 +72,7 @@ def test_calibrate_recovers_the_as_tested_ea_load_from_the_reference_bag(tmp_pat
     written = (out / "overrides.txt").read_text().split()
     assert written == payload["overrides"]
     assert (out / "channels.png").is_file()
+    assert "seat.ea.plateau_n" in (out / "summary.md").read_text()
 
 
 @pytest.mark.parametrize("extra, words", [

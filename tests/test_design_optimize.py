@@ -67,6 +67,7 @@ def test_drop_design_optimum_is_reproduced_by_simulate(tmp_path, capsys):
     base = payload["baseline"]["objective"]["worst_case"]
     best = optimum["objective"]["worst_case"]
     assert best < base
+    assert "Reproduce: `rigtwin simulate drop-3m05" in (out / "summary.md").read_text()
     written = (out / "optimum-0-drop-3m05.txt").read_text().split()
     assert written == optimum["cases"][0]["overrides"]
     sim = tmp_path / "sim"

@@ -89,6 +89,7 @@ def test_scatter_exceedance_agrees_with_its_runs(tmp_path, capsys):
     corridor = np.loadtxt(out / "corridors" / "lumbar_fz.csv", delimiter=",", skiprows=1)
     assert np.all(corridor[:, 3] <= corridor[:, 4]) and np.all(corridor[:, 4] <= corridor[:, 5])
     assert (out / "corridors" / "lumbar_fz.png").is_file()
+    assert "lumbar_compression_peak" in (out / "summary.md").read_text()
     assert {r["channel"] for r in payload["corridor_rating"]} == {"lumbar_fz", "seat_stroke"}
 
 

@@ -32,6 +32,7 @@ def run(args: argparse.Namespace) -> int:
     from rig_nodes.core.design.spec import SpecError, parse_bound
     from rig_nodes.core.io.atomic import atomic_directory, atomic_write_text, ensure_new_output
     from rig_nodes.report.design_plots import plot_overlays, plot_profile
+    from rig_nodes.report.design_summary import calibration_markdown
     from rig_nodes.report.json_report import write_json
 
     bounds = [parse_bound(v) for v in args.vary]
@@ -70,6 +71,7 @@ def run(args: argparse.Namespace) -> int:
                "seed": args.seed}
     with atomic_directory(args.out) as tmp:
         write_json(tmp / "calibration.json", payload)
+        atomic_write_text(tmp / "summary.md", calibration_markdown(payload))
         atomic_write_text(tmp / "overrides.txt", "\n".join(result.overrides) + "\n")
         plot_overlays(tmp / "channels.png", reference,
                       {"start": start_run.channels, "calibrated": best_run.channels}, channels,

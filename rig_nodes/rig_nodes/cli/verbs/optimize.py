@@ -38,6 +38,7 @@ def run(args: argparse.Namespace) -> int:
     from rig_nodes.core.design.spec import SpecError, parse_bound, parse_constraint
     from rig_nodes.core.io.atomic import atomic_directory, atomic_write_text, ensure_new_output
     from rig_nodes.report.design_plots import plot_history
+    from rig_nodes.report.design_summary import optimization_markdown
     from rig_nodes.report.json_report import criteria_dicts, write_json
 
     bounds = [parse_bound(v) for v in args.vary]
@@ -104,6 +105,7 @@ def run(args: argparse.Namespace) -> int:
                "seed": args.seed}
     with atomic_directory(args.out) as tmp:
         write_json(tmp / "optimize.json", payload)
+        atomic_write_text(tmp / "summary.md", optimization_markdown(payload))
         for i, (n, o) in enumerate(zip(names, optimum, strict=True)):
             atomic_write_text(tmp / f"optimum-{i}-{Path(n).stem}.txt", "\n".join(o.overrides) + "\n")
         plot_history(tmp / "history.png", result.history.to_dict(),

@@ -36,6 +36,7 @@ def run(args: argparse.Namespace) -> int:
     from rig_nodes.core.design.spec import SpecError, parse_distribution
     from rig_nodes.core.io.atomic import atomic_directory, atomic_write_text, ensure_new_output
     from rig_nodes.report.design_plots import plot_corridor
+    from rig_nodes.report.design_summary import scatter_markdown
     from rig_nodes.report.json_report import write_json
 
     distributions = [parse_distribution(v) for v in args.vary]
@@ -83,6 +84,7 @@ def run(args: argparse.Namespace) -> int:
                "rated_test": str(args.rate) if args.rate else None}
     with atomic_directory(args.out) as tmp:
         write_json(tmp / "scatter.json", payload)
+        atomic_write_text(tmp / "summary.md", scatter_markdown(payload))
         names = [d.path for d in distributions]
         crit_names = [c.name for c in result.valid[0].criteria_full]
         lines = [",".join(["run", *names, *crit_names])]

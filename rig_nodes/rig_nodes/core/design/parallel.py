@@ -16,8 +16,11 @@ from collections.abc import Callable, Iterable, Iterator
 Mapper = Callable[[Callable, Iterable], list]
 
 
-def _serial(fn: Callable, items: Iterable) -> list:
-    return [fn(item) for item in items]
+CHUNKS_PER_WORKER = 4
+
+
+def _apply_chunk(fn: Callable, chunk: list) -> list:
+    return [fn(item) for item in chunk]
 
 
 def default_workers() -> int:
@@ -65,14 +68,22 @@ def evaluation_mapper(scheduler: str | None = None, workers: int | None = None,
                          "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}))
             client = stack.enter_context(Client(cluster))
 
+        n_workers = max(len(client.scheduler_info(n_workers=-1).get("workers", {})), 1)
+
         def mapper(fn: Callable, items: Iterable) -> list:
             items = list(items)
             if not items:
                 return []
-            futures = client.map(fn, items, pure=False)
+            # a few chunks per worker: one task per design would spend more time in the
+            # scheduler than in a 20 ms run
+            size = max(1, -(-len(items) // (CHUNKS_PER_WORKER * n_workers)))
+            chunks = [items[i:i + size] for i in range(0, len(items), size)]
+            futures = client.map(_apply_chunk, [fn] * len(chunks), chunks, pure=False)
             if progress:
-                for done, _ in enumerate(as_completed(futures), start=1):
+                done = 0
+                for future in as_completed(futures):
+                    done += len(chunks[futures.index(future)])
                     progress(done, len(items))
-            return client.gather(futures)
+            return [r for chunk in client.gather(futures) for r in chunk]
 
         yield mapper
