@@ -1,7 +1,6 @@
 """Figures of a cushion characterisation: each component test, measured against both fits."""
 from __future__ import annotations
 
-import io
 from pathlib import Path
 
 import matplotlib
@@ -10,7 +9,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from rig_nodes.core.io.atomic import atomic_write_bytes
+from rig_nodes.report.design_plots import save_figure
 
 
 def plot_cushion_test(path: Path, name: str, t: np.ndarray, delta: np.ndarray,
@@ -29,9 +28,4 @@ def plot_cushion_test(path: Path, name: str, t: np.ndarray, delta: np.ndarray,
         ax.grid(alpha=0.3)
     ax_t.legend(fontsize=8)
     fig.suptitle(f"{name} {title_note}".strip(), fontsize=10)
-    fig.tight_layout()
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png")
-    plt.close(fig)
-    atomic_write_bytes(path, buf.getvalue())
-    return path
+    return save_figure(fig, path)

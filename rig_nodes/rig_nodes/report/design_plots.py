@@ -15,7 +15,8 @@ from msgs_py.channelset import ChannelSet
 from rig_nodes.core.io.atomic import atomic_write_bytes
 
 
-def _save(fig, path: Path) -> Path:
+def save_figure(fig, path: Path) -> Path:
+    """Lay out, render to PNG and write ``path`` atomically; closes the figure."""
     fig.tight_layout()
     buf = io.BytesIO()
     fig.savefig(buf, format="png")
@@ -43,7 +44,7 @@ def plot_overlays(path: Path, reference: ChannelSet, runs: dict[str, ChannelSet]
         ax.legend(fontsize=7)
     axes[-1, 0].set_xlabel("time since impact [ms]")
     axes[0, 0].set_title(title)
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def plot_profile(path: Path, name: str, profile, best: float, ci) -> Path:
@@ -59,7 +60,7 @@ def plot_profile(path: Path, name: str, profile, best: float, ci) -> Path:
     ax.set_ylabel("error")
     ax.set_title("profile (95 % interval dashed)")
     ax.grid(alpha=0.3)
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def plot_corridor(path: Path, channel: str, t: np.ndarray, stats: dict[str, np.ndarray],
@@ -78,7 +79,7 @@ def plot_corridor(path: Path, channel: str, t: np.ndarray, stats: dict[str, np.n
     ax.set_ylabel(f"{channel} [{_unit(channel)}]")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def plot_history(path: Path, history: dict, title: str) -> Path:
@@ -89,4 +90,4 @@ def plot_history(path: Path, history: dict, title: str) -> Path:
     ax.set_ylabel("best objective")
     ax.set_title(title)
     ax.grid(alpha=0.3)
-    return _save(fig, path)
+    return save_figure(fig, path)

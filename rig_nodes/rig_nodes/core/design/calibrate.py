@@ -35,7 +35,14 @@ from scipy.optimize import differential_evolution, least_squares
 
 from msgs_py.channelset import ChannelSet
 from rig_nodes.core.design.evaluation import Evaluator, Mapper, evaluate_batch
-from rig_nodes.core.design.search import History, central_jacobian, from_unit, to_unit
+from rig_nodes.core.design.search import (
+    History,
+    central_jacobian,
+    central_points,
+    central_slopes,
+    from_unit,
+    to_unit,
+)
 from rig_nodes.core.design.spec import Bound, SpecError
 
 CHI2_95_1DOF = 3.841458820694124
@@ -209,13 +216,7 @@ class Calibration:
         n = len(self.bounds)
         x = from_unit(self.bounds, u)
         # linearised confidence from the per-channel sensitivities at the optimum
-        points = [u]
-        step = SENSITIVITY_STEP
-        for i in range(n):
-            for sign in (+1, -1):
-                p = u.copy()
-                p[i] = np.clip(p[i] + sign * step, 0.0, 1.0)
-                points.append(p)
+        points = central_points(u, SENSITIVITY_STEP)
         batches = self.residual_batch(np.array(points))
         base = batches[0]
         span = np.array([b.high - b.low for b in self.bounds])
@@ -225,11 +226,7 @@ class Calibration:
         for c_index, channel in enumerate(self.residuals.channels):
             r = base[c_index]
             size = r.size
-            jac = np.empty((size, n))
-            for i in range(n):
-                du = points[1 + 2 * i][i] - points[2 + 2 * i][i]
-                jac[:, i] = (batches[1 + 2 * i][c_index] - batches[2 + 2 * i][c_index]) \
-                    / (du * span[i])
+            jac = central_slopes(points, [b[c_index] for b in batches]) / span
             e = r * math.sqrt(size)  # per-sample normalised residual
             sigma2 = max(float(np.mean(e ** 2)), NOISE_FLOOR ** 2)
             centred = e - e.mean()

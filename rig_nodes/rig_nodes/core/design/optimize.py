@@ -20,7 +20,7 @@ import numpy as np
 from scipy.optimize import NonlinearConstraint, differential_evolution, minimize
 
 from rig_nodes.core.design.evaluation import Evaluator, Mapper, Outcome, evaluate_batch
-from rig_nodes.core.design.search import History, from_unit
+from rig_nodes.core.design.search import History, central_points, central_slopes, from_unit
 from rig_nodes.core.design.spec import Bound, Constraint
 
 BatchProblem = Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]
@@ -92,21 +92,9 @@ def optimise(problem: BatchProblem, n: int, n_constraints: int, maxiter: int = 1
     global_best = float(f_best)
 
     def gradients(u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        points = [u]
-        for i in range(n):
-            for sign in (+1, -1):
-                p = u.copy()
-                p[i] = np.clip(p[i] + sign * step, 0.0, 1.0)
-                points.append(p)
+        points = central_points(u, step)
         f, g = cached(np.array(points))
-        df = np.empty(n)
-        dg = np.empty((n_constraints, n))
-        for i in range(n):
-            du = points[1 + 2 * i][i] - points[2 + 2 * i][i]
-            df[i] = (f[1 + 2 * i] - f[2 + 2 * i]) / du
-            if n_constraints:
-                dg[:, i] = (g[1 + 2 * i] - g[2 + 2 * i]) / du
-        return df, dg
+        return central_slopes(points, f), central_slopes(points, g)
 
     cons = []
     if n_constraints:

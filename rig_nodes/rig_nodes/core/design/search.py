@@ -46,20 +46,28 @@ class History:
         return {"best": self.best, "phase": self.phase, "evaluations": self.evaluations}
 
 
-def central_jacobian(fn: BatchFn, u: np.ndarray, step: float = 1e-3) -> tuple[np.ndarray, np.ndarray]:
-    """(f(u), ∂f/∂u) of a vector-valued batch function, one batch of 2n+1 points; steps stay
-    inside the unit box (one-sided at a bound)."""
-    n = u.size
-    points = [u]
-    for i in range(n):
+def central_points(u: np.ndarray, step: float) -> list[np.ndarray]:
+    """``u`` and, per coordinate, ``u ± step`` (one-sided at a bound of the unit box)."""
+    points = [np.asarray(u, float)]
+    for i in range(points[0].size):
         for sign in (+1, -1):
-            p = u.copy()
+            p = points[0].copy()
             p[i] = np.clip(p[i] + sign * step, 0.0, 1.0)
             points.append(p)
+    return points
+
+
+def central_slopes(points: list[np.ndarray], values) -> np.ndarray:
+    """Slopes from the values at :func:`central_points`: shape ``values[0].shape + (n,)``."""
+    values = np.asarray(values, float)
+    n = points[0].size
+    slopes = [(values[1 + 2 * i] - values[2 + 2 * i]) / (points[1 + 2 * i][i] - points[2 + 2 * i][i])
+              for i in range(n)]
+    return np.moveaxis(np.array(slopes), 0, -1)
+
+
+def central_jacobian(fn: BatchFn, u: np.ndarray, step: float = 1e-3) -> tuple[np.ndarray, np.ndarray]:
+    """(f(u), ∂f/∂u) of a vector-valued batch function, one batch of 2n+1 points."""
+    points = central_points(u, step)
     values = fn(np.array(points))
-    f0 = values[0]
-    jac = np.empty((np.size(f0), n))
-    for i in range(n):
-        up, down = points[1 + 2 * i][i], points[2 + 2 * i][i]
-        jac[:, i] = (values[1 + 2 * i] - values[2 + 2 * i]) / (up - down)
-    return f0, jac
+    return values[0], central_slopes(points, values)
