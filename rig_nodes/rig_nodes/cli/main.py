@@ -10,10 +10,25 @@ from __future__ import annotations
 import argparse
 import sys
 
-from rig_nodes.cli.verbs import bag, channels, compare, criteria, demo, export, import_, scenarios, simulate
+from rig_nodes.cli.verbs import (
+    bag,
+    calibrate,
+    channels,
+    compare,
+    criteria,
+    demo,
+    export,
+    fit_cushion,
+    import_,
+    optimize,
+    scatter,
+    scenarios,
+    simulate,
+)
 from rig_nodes.cli.verbs import filter as filter_verb
 
-VERBS = (channels, scenarios, simulate, filter_verb, criteria, demo, compare, import_, export, bag)
+VERBS = (channels, scenarios, simulate, filter_verb, criteria, demo, compare, import_, export, bag,
+         fit_cushion, calibrate, scatter, optimize)
 EXIT_USAGE = 2
 
 
