@@ -145,3 +145,9 @@ def ros2cli() -> Ros2Cli:
             shutil.rmtree(target, ignore_errors=True)
             tmp.rename(target)
     return Ros2Cli(target)
+
+
+# The four subfloor columns are four elements of drop-3m05: a design variable on "the column
+# crush load" varies the front-left one and ties the others (and its initiation peak) to it.
+COLUMN_TIES = ["--tie", "elements.column_fl.peak_n=elements.column_fl.plateau_n"] + [
+    a for c in ("fr", "rl", "rr") for a in ("--tie", f"elements.column_{c}.plateau_n=elements.column_fl.plateau_n")]

@@ -6,13 +6,11 @@ import json
 
 import numpy as np
 import pytest
+from conftest import COLUMN_TIES
 
 from rig_nodes.cli.main import main
 from rig_nodes.core.design.optimize import optimise
 from rig_nodes.core.design.spec import SpecError, parse_bound, parse_constraint
-
-COLUMN_TIES = ["--tie", "elements.column_fl.peak_n=elements.column_fl.plateau_n"] + [
-    a for c in ("fr", "rl", "rr") for a in ("--tie", f"elements.column_{c}.plateau_n=elements.column_fl.plateau_n")]
 
 
 def toy(units: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

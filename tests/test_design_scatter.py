@@ -6,6 +6,7 @@ import json
 
 import numpy as np
 import pytest
+from conftest import COLUMN_TIES
 
 from msgs_py.channelset import ChannelSet
 from rig_nodes.cli.main import main
@@ -13,8 +14,6 @@ from rig_nodes.core.design.scatter import corridor_rating, sample_points, wilson
 from rig_nodes.core.design.spec import SpecError, parse_distribution
 
 SHORT = "record.duration_s=0.1"
-COLUMN_TIES = ["--tie", "elements.column_fl.peak_n=elements.column_fl.plateau_n"] + [
-    a for c in ("fr", "rl", "rr") for a in ("--tie", f"elements.column_{c}.plateau_n=elements.column_fl.plateau_n")]
 VARY = ["--vary", "elements.seat_ea.plateau_n=normal(11000,600)",
         "--vary", "elements.column_fl.plateau_n=uniform(5200,5800)",
         "--tie", "elements.seat_ea.peak_n=elements.seat_ea.plateau_n",
