@@ -25,6 +25,7 @@ from msgs_py.blocks import Block
 BLOCK = 125
 N_CHANNELS = 15
 STAMP = 1_797_136_322_172_802_824
+TEST_ID, RUN_ID = "drop-3m05-demo", "2026-12-22T11-52-26-4f1c"
 
 
 def _per_call_us(fn, calls: int = 2000, rounds: int = 5) -> float:
@@ -46,19 +47,19 @@ def _blocks() -> list[Block]:
 def run() -> dict[str, float]:
     blocks = _blocks()
     one = blocks[0]
-    block_bytes = cdr.encode_sample_block(one, STAMP, "drop-3m05-demo")
-    frame_bytes = cdr.encode_sample_frame(blocks, STAMP, "drop-3m05-demo")
+    block_bytes = cdr.encode_sample_block(one, STAMP, TEST_ID, RUN_ID)
+    frame_bytes = cdr.encode_sample_frame(blocks, STAMP, TEST_ID, RUN_ID)
     # the same bytes from both while the .msg files have only the fields the hand-written
     # codec knows (1.0); a field added since makes the library's messages longer (0.0)
-    same = (block_bytes == hand.encode_sample_block(one, STAMP, "drop-3m05-demo")
-            and frame_bytes == hand.encode_sample_frame(blocks, STAMP, "drop-3m05-demo"))
+    same = (block_bytes == hand.encode_sample_block(one, STAMP, TEST_ID, RUN_ID)
+            and frame_bytes == hand.encode_sample_frame(blocks, STAMP, TEST_ID, RUN_ID))
     cases = {
-        "block_encode": (lambda: cdr.encode_sample_block(one, STAMP, "drop-3m05-demo"),
-                         lambda: hand.encode_sample_block(one, STAMP, "drop-3m05-demo")),
+        "block_encode": (lambda: cdr.encode_sample_block(one, STAMP, TEST_ID, RUN_ID),
+                         lambda: hand.encode_sample_block(one, STAMP, TEST_ID, RUN_ID)),
         "block_decode": (lambda: cdr.decode_sample_block(block_bytes),
                          lambda: hand.decode_sample_block(block_bytes)),
-        "frame_encode": (lambda: cdr.encode_sample_frame(blocks, STAMP, "drop-3m05-demo"),
-                         lambda: hand.encode_sample_frame(blocks, STAMP, "drop-3m05-demo")),
+        "frame_encode": (lambda: cdr.encode_sample_frame(blocks, STAMP, TEST_ID, RUN_ID),
+                         lambda: hand.encode_sample_frame(blocks, STAMP, TEST_ID, RUN_ID)),
         "frame_decode": (lambda: cdr.decode_sample_frame(frame_bytes),
                          lambda: hand.decode_sample_frame(frame_bytes)),
     }

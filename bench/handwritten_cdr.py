@@ -136,11 +136,12 @@ class _Reader:
         return sec * 1_000_000_000 + nanosec
 
 
-def encode_sample_block(block: Block, stamp_ns: int, test_id: str, frame_id: str = "rig") -> bytes:
+def encode_sample_block(block: Block, stamp_ns: int, test_id: str, run_id: str = "",
+                        frame_id: str = "rig") -> bytes:
     """CDR bytes of a SampleBlock (little endian), as rclpy's serialize_message makes them."""
     w = _Writer()
     w.header(stamp_ns, frame_id)
-    for text in (test_id, block.channel_id, block.unit):
+    for text in (test_id, run_id, block.channel_id, block.unit):
         w.string(text)
     w.pack("dqB", float(block.sample_rate), int(block.first_index), int(block.filter_type))
     w.pack("H", int(block.cfc_class))
@@ -148,29 +149,30 @@ def encode_sample_block(block: Block, stamp_ns: int, test_id: str, frame_id: str
     return w.bytes()
 
 
-def decode_sample_block(buf: bytes | memoryview) -> tuple[Block, int, str]:
-    """(block, header stamp in ns, test id) from the CDR bytes of a SampleBlock."""
+def decode_sample_block(buf: bytes | memoryview) -> tuple[Block, int, str, str]:
+    """(block, header stamp in ns, test id, run id) from the CDR bytes of a SampleBlock."""
     r = _Reader(buf, "SampleBlock")
     try:
         stamp_ns = r.header_stamp()
-        test_id, channel_id, unit = r.string(), r.string(), r.string()
+        test_id, run_id, channel_id, unit = r.string(), r.string(), r.string(), r.string()
         rate, first, ftype = r.unpack("dqB")
         (cfc,) = r.unpack("H")
         data = r.array("f8")
     except (struct.error, ValueError, UnicodeDecodeError) as err:
         raise CdrError(f"truncated or malformed SampleBlock: {err}") from None
-    return Block(channel_id, unit, rate, first, data, ftype, cfc), stamp_ns, test_id
+    return Block(channel_id, unit, rate, first, data, ftype, cfc), stamp_ns, test_id, run_id
 
 
-def decode_blocks(buf: bytes | memoryview, frame: bool) -> tuple[list[Block], int, str]:
-    """(blocks, header stamp in ns, test id) of a SampleFrame (``frame``) or a SampleBlock."""
+def decode_blocks(buf: bytes | memoryview, frame: bool) -> tuple[list[Block], int, str, str]:
+    """(blocks, header stamp in ns, test id, run id) of a SampleFrame (``frame``) or a
+    SampleBlock."""
     if frame:
         return decode_sample_frame(buf)
-    block, stamp_ns, test_id = decode_sample_block(buf)
-    return [block], stamp_ns, test_id
+    block, stamp_ns, test_id, run_id = decode_sample_block(buf)
+    return [block], stamp_ns, test_id, run_id
 
 
-def encode_sample_frame(blocks: Sequence[Block], stamp_ns: int, test_id: str,
+def encode_sample_frame(blocks: Sequence[Block], stamp_ns: int, test_id: str, run_id: str = "",
                         frame_id: str = "rig") -> bytes:
     """CDR bytes of a SampleFrame holding ``blocks`` (one sample rate, any lengths)."""
     rates = {float(b.sample_rate) for b in blocks}
@@ -179,6 +181,7 @@ def encode_sample_frame(blocks: Sequence[Block], stamp_ns: int, test_id: str,
     w = _Writer()
     w.header(stamp_ns, frame_id)
     w.string(test_id)
+    w.string(run_id)
     w.pack("d", rates.pop() if rates else 0.0)
     w.strings([b.channel_id for b in blocks])
     w.strings([b.unit for b in blocks])
@@ -190,12 +193,12 @@ def encode_sample_frame(blocks: Sequence[Block], stamp_ns: int, test_id: str,
     return w.bytes()
 
 
-def decode_sample_frame(buf: bytes | memoryview) -> tuple[list[Block], int, str]:
-    """(blocks, header stamp in ns, test id) from the CDR bytes of a SampleFrame."""
+def decode_sample_frame(buf: bytes | memoryview) -> tuple[list[Block], int, str, str]:
+    """(blocks, header stamp in ns, test id, run id) from the CDR bytes of a SampleFrame."""
     r = _Reader(buf, "SampleFrame")
     try:
         stamp_ns = r.header_stamp()
-        test_id = r.string()
+        test_id, run_id = r.string(), r.string()
         (rate,) = r.unpack("d")
         ids, units = r.recalled(_frame_names_memo, lambda: (r.strings(), r.strings()))
         firsts, counts = r.array("i8"), r.array("u4")
@@ -211,4 +214,4 @@ def decode_sample_frame(buf: bytes | memoryview) -> tuple[list[Block], int, str]
         raise CdrError(f"SampleFrame: sample counts add up to {ends[-1]}, data holds {data.size}")
     starts = ends - counts
     return ([Block(ids[i], units[i], rate, int(firsts[i]), data[starts[i]:ends[i]],
-                   int(ftypes[i]), int(classes[i])) for i in range(n)], stamp_ns, test_id)
+                   int(ftypes[i]), int(classes[i])) for i in range(n)], stamp_ns, test_id, run_id)
