@@ -29,12 +29,12 @@ RECORDER_REPORT_SUBSCRIPTIONS = 1
 def twin_parameters(bag: Path, *, transport: str = "blocks", comparator: bool = False,
                     viewers: int = 0, evaluator_source: str = "raw",
                     run_id: str | None = None) -> dict[str, dict]:
-    """Parameters of the twin's nodes by name (recorder, evaluator, cfc_filter, simulator),
-    for processes and in-process alike: the simulator starts once the filter, the evaluator
-    (which filters each criterion's channels at its own class) and the recorder take its raw
-    stream, the recorder the filtered one, and the END event reaches the filter, the
-    evaluator, the recorder (and the comparator); the recorder closes the bag once both stages
-    have reached END. ``viewers``: nodes outside the twin that take every stream too (a
+    """Parameters of the twin's nodes by name (recorder, evaluator, cfc_filter, simulator and,
+    with ``comparator``, the comparator), for processes and in-process alike: the simulator
+    starts once the filter, the evaluator (which filters each criterion's channels at its own
+    class) and the recorder take its raw stream, the recorder the filtered one, and the END
+    event reaches the filter, the evaluator, the recorder (and the comparator); the recorder
+    closes the bag once both stages have reached END. ``viewers``: nodes outside the twin that take every stream too (a
     Foxglove view): the simulator waits for them as well, or it could start before the filter
     is there, and the evaluator's final report waits until they are matched too, or the
     evaluator could end before a viewer has discovered it and the viewer never get the final
@@ -43,12 +43,13 @@ def twin_parameters(bag: Path, *, transport: str = "blocks", comparator: bool = 
     fresh one by default): another graph on the same ROS domain is then foreign traffic to it."""
     on_raw = evaluator_source == "raw"
     run = {"run_id": run_id or new_run_id()}
+    final_report = {"exit_when_done": True, "await_receipt": True,
+                    "report_subscribers": RECORDER_REPORT_SUBSCRIPTIONS}
     twin = {
         "recorder": {"output": str(bag), "stop_after_final": True,
                      "expect_stages": ["raw", "filtered"], "wait_for_comparison": comparator},
-        "evaluator": {"exit_when_done": True, "source": evaluator_source,
-                      "report_subscribers": RECORDER_REPORT_SUBSCRIPTIONS + viewers,
-                      "await_receipt": True},
+        "evaluator": {**final_report, "source": evaluator_source,
+                      "report_subscribers": RECORDER_REPORT_SUBSCRIPTIONS + viewers},
         "cfc_filter": {"transport": transport},
         "simulator": {"transport": transport, "wait_for_subscribers": 2 + on_raw + viewers,
                       "wait_for_filtered_subscribers": 2 - on_raw + viewers,
@@ -57,6 +58,8 @@ def twin_parameters(bag: Path, *, transport: str = "blocks", comparator: bool = 
                       "expect_consumers": ["/recorder", "/evaluator", "/cfc_filter"]
                       + (["/comparator"] if comparator else [])},
     }
+    if comparator:  # its reference side is the run's too: the player replays it as part of it
+        twin["comparator"] = {**final_report, "reference_run_id": run["run_id"]}
     return {name: {**params, **run} for name, params in twin.items()}
 
 
@@ -92,10 +95,7 @@ def twin_processes(bag: Path, *, scenario: str, test_id: str, paced: bool = True
     if compare:
         procs += [
             Process("comparator", "rig_nodes", "comparator",
-                    {"report_dir": str(report_dir or ""), "exit_when_done": True,
-                     "run_id": run_id, "reference_run_id": run_id,
-                     "report_subscribers": RECORDER_REPORT_SUBSCRIPTIONS,
-                     "await_receipt": True}),
+                    {**twin["comparator"], "report_dir": str(report_dir or "")}),
             Process("player", "rig_nodes", "player",
                     {"bag": str(Path(reference).resolve()), "namespace": "ref",
                      "rate": 1.0 if paced else 0.0, "wait_for_subscribers": 1,
