@@ -1,4 +1,5 @@
-"""Sustained load: 32 channels at 12.5 kHz for 60 s of paced (real-time) stream through
+"""Sustained load: 32 channels at 12.5 kHz for 60 s of paced (real-time) stream (the longest
+record a scenario takes: 59.95 s after drop-3m05's 50 ms pretrigger) through
 simulator → CFC filter → evaluator + recorder, as separate processes, frames transport.
 
 The 17 channels beyond the drop rig's 15 come from a lab's catalogue extension file
@@ -18,6 +19,8 @@ import yaml
 
 from msgs_py.catalogue import DROP_RIG_CHANNELS
 from rig_nodes.nodes.graph import Graph, twin_parameters
+from sim_nodes.solver import load_scenario
+from sim_nodes.solver.scenario import MAX_RECORD_S
 
 SOURCES = ("carriage_az", "floor_az", "seat_pan_az", "pelvis_az", "chest_az", "head_az")
 
@@ -67,7 +70,13 @@ def _start_nodes(graph: Graph, twin: dict, channels: list[str], extra: list[str]
         or [""], **simulator})
 
 
-def run_once(tmp: Path, n_channels: int = 32, duration_s: float = 60.0) -> dict:
+def longest_record_s() -> float:
+    """The longest duration_s drop-3m05 takes: the record's limit less its pretrigger."""
+    return MAX_RECORD_S - load_scenario("drop-3m05").get("record.pretrigger_s")
+
+
+def run_once(tmp: Path, n_channels: int = 32, duration_s: float | None = None) -> dict:
+    duration_s = longest_record_s() if duration_s is None else duration_s
     cpu: dict[str, float] = {}
     t0 = time.monotonic()
     graph = None
@@ -78,6 +87,7 @@ def run_once(tmp: Path, n_channels: int = 32, duration_s: float = 60.0) -> dict:
         # CPU of every node, sampled until the evaluator and the recorder end by themselves
         while (any(graph.procs[n].poll() is None for n in ("evaluator", "recorder"))
                and time.monotonic() < t0 + duration_s + 240):
+            graph.check()  # a node that refused its parameters: say so now, not in 5 min
             for name, proc in graph.procs.items():
                 with contextlib.suppress(OSError, IndexError, ValueError):  # ended: its last sample stands
                     seconds[name] = _cpu_seconds(proc.pid)

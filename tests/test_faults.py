@@ -523,3 +523,22 @@ def test_armed_names_the_first_sample_and_consumers_count_what_they_miss_of_the_
         assert cfc.progress.lost_by_channel() == {"lumbar_fz": 2 * n, "head_az": 2 * n}
     finally:
         cfc.destroy_node()
+
+
+def test_a_graph_says_at_once_that_a_node_refused_its_parameters(tmp_path):
+    """A node that exits on bad parameters is named by ``Graph.check`` as soon as it has gone
+    (bench_load had waited its whole 5 min time-out on a simulator that had refused a record
+    longer than 60 s), with its one-line error."""
+    graph = Graph(log_dir=tmp_path / "logs")
+    try:
+        graph.start("simulator", "sim_nodes", "simulator",
+                    {"scenario": "drop-3m05", "overrides": ["record.duration_s=60.0"]})
+        started = time.monotonic()
+        with pytest.raises(RuntimeError, match=r"^simulator exited with code [1-9]\d*: error: "
+                                               r"record\.pretrigger_s \+ record\.duration_s: "
+                                               r"at most 60 s, got 60\.05$"):
+            while time.monotonic() < started + 60:
+                graph.check()
+                time.sleep(0.05)
+    finally:
+        graph.stop()

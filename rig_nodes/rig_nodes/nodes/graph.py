@@ -241,13 +241,24 @@ class Graph:
                 raise TimeoutError(f"{name} did not finish in time; its last log line: "
                                    f"{self.last_log_line(name)}") from None
             if code != 0:
-                if _disk_full(self.log_dir):  # its log may be empty: the disk took nothing more
-                    # the system refused the graph's files (exit 2, as for a file it cannot open)
-                    raise OSError(f"the disk mounted at {_mount_point(self.log_dir)} is full "
-                                       f"(no space left on device): the graph could not write its "
-                                       f"bag, reports and logs in {self.log_dir.parent} ({name} "
-                                       f"stopped with code {code})")
-                raise RuntimeError(f"{name} exited with code {code}: {self.last_log_line(name)}")
+                raise self._failure(name, code)
+
+    def check(self) -> None:
+        """Raise, as :meth:`wait` does, if a process has already exited with an error (a watch
+        loop then stops at once, not at its time-out)."""
+        for name, proc in self.procs.items():
+            code = proc.poll()
+            if code not in (None, 0):
+                raise self._failure(name, code)
+
+    def _failure(self, name: str, code: int) -> Exception:
+        if _disk_full(self.log_dir):  # its log may be empty: the disk took nothing more
+            # the system refused the graph's files (exit 2, as for a file it cannot open)
+            return OSError(f"the disk mounted at {_mount_point(self.log_dir)} is full "
+                           f"(no space left on device): the graph could not write its "
+                           f"bag, reports and logs in {self.log_dir.parent} ({name} "
+                           f"stopped with code {code})")
+        return RuntimeError(f"{name} exited with code {code}: {self.last_log_line(name)}")
 
     def last_log_line(self, name: str) -> str:
         lines = (self.log_dir / f"{name}.log").read_text(errors="replace").strip().splitlines()
