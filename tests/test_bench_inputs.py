@@ -1,13 +1,20 @@
-"""The bench's hand-written CDR baseline (bench/handwritten_cdr.py) keeps the layout of the .msg
-files: it writes the bytes the library writes and reads them back to the same blocks. A field
-added to SampleBlock or SampleFrame without it made bench_codec fail (nothing timed here)."""
+"""What the benchmarks feed the code stays valid as the code moves on (nothing timed here; the
+benchmarks themselves are too long for the suite): the hand-written CDR baseline
+(bench/handwritten_cdr.py) keeps the layout of the .msg files, writing the bytes the library
+writes and reading them back (a field added to SampleBlock and SampleFrame without it made
+bench_codec fail), and bench_load's record is one the simulator takes (a 60 s record past the
+limit made it hang)."""
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
-from bench import bench_codec
+from bench import bench_codec, bench_load
 from bench import handwritten_cdr as hand
 from msgs_py import cdr
+from msgs_py.errors import InputError
+from sim_nodes.solver import load_scenario
+from sim_nodes.solver.scenario import MAX_RECORD_S
 
 ARGS = (bench_codec.STAMP, bench_codec.TEST_ID, bench_codec.RUN_ID)
 
@@ -36,3 +43,11 @@ def test_the_hand_written_frame_codec_writes_and_reads_the_librarys_bytes():
     assert (stamp_ns, test_id, run_id) == ARGS
     _same(blocks, theirs)
     assert cdr.decode_sample_frame(ours)[1:] == ARGS
+
+
+def test_bench_loads_record_is_the_longest_a_scenario_takes():
+    longest = bench_load.longest_record_s()
+    scenario = load_scenario("drop-3m05", [f"record.duration_s={longest}"])
+    assert scenario.get("record.pretrigger_s") + scenario.get("record.duration_s") == MAX_RECORD_S
+    with pytest.raises(InputError, match="at most 60 s"):
+        load_scenario("drop-3m05", [f"record.duration_s={longest + 0.01}"])
