@@ -525,11 +525,11 @@ def test_armed_names_the_first_sample_and_consumers_count_what_they_miss_of_the_
         cfc.destroy_node()
 
 
-def test_a_graph_says_at_once_that_a_node_refused_its_parameters(tmp_path):
+def test_a_graph_says_at_once_that_a_node_refused_its_parameters(tmp_path, ros_domain):
     """A node that exits on bad parameters is named by ``Graph.check`` as soon as it has gone
     (bench_load had waited its whole 5 min time-out on a simulator that had refused a record
     longer than 60 s), with its one-line error."""
-    graph = Graph(log_dir=tmp_path / "logs")
+    graph = Graph(log_dir=tmp_path / "logs", domain_id=ros_domain)
     try:
         graph.start("simulator", "sim_nodes", "simulator",
                     {"scenario": "drop-3m05", "overrides": ["record.duration_s=60.0"]})
