@@ -38,7 +38,9 @@ def run_once(domain: int) -> tuple[dict[str, float], int]:
     ctx = rclpy.Context()
     rclpy.init(context=ctx, domain_id=domain)
     one = [Parameter("channels", value=["lumbar_fz"])]
-    nodes = [EvaluatorNode(context=ctx, parameter_overrides=one),
+    # the evaluator on the filtered stage the probe sends (its default, raw, would hear nothing)
+    nodes = [EvaluatorNode(context=ctx, parameter_overrides=[
+                 *one, Parameter("source", value="filtered")]),
              ComparatorNode(context=ctx, parameter_overrides=one), Node("probe", context=ctx)]
     probe = nodes[-1]
     seen: list[tuple[float, str, str]] = []
