@@ -170,3 +170,35 @@ def test_a_restampable_frame_is_the_message_encoded_at_its_stamp():
                                             interfaces.MARKER_ARRAY)
     with pytest.raises(CdrError, match="2 expected"):
         Restampable(lambda s: marker_array(make, s, shapes), interfaces.MARKER_ARRAY, 2)
+
+
+def test_a_restampable_frame_takes_its_numbers_into_its_slots():
+    """The slots' places hold the values given to ``at``: the message built with those values
+    in the slots' fields; a slot value the message holds twice, or none, is refused."""
+    from msgs_py import interfaces
+    from msgs_py.cdr import Restampable, encode, make, slot_values
+    from msgs_py.messages import marker_array
+
+    def shapes(x, z, ends):
+        return [{"id": 0, "ns": "body", "kind": "line_strip", "pose": (x, z, 0.0),
+                 "points": np.array([[0.0, 0.0], [0.1, 0.2]]), "rgba": (1, 0, 0, 1),
+                 "width": 0.01},
+                {"id": 1, "ns": "link", "kind": "line_list", "pose": (0.0, 0.0, 0.0),
+                 "points": np.asarray(ends).reshape(2, 2), "rgba": (0, 0, 1, 1), "width": 0.01}]
+
+    slots = slot_values(6)
+    assert np.unique(slots).size == 6 and np.all(np.isfinite(slots)) and slots.min() > 1e308
+    frame = Restampable(lambda s: marker_array(make, s, shapes(slots[0], slots[1], slots[2:])),
+                        interfaces.MARKER_ARRAY, 2, slots)
+    for values in ([0.25, -1.5, 0.0, 0.1, 0.2, 0.3], [1e-9, 7.0, -0.0, 5.5, -2.25, 1.0]):
+        assert frame.at(42, values) == encode(
+            marker_array(make, 42, shapes(values[0], values[1], values[2:])),
+            interfaces.MARKER_ARRAY)
+    with pytest.raises(ValueError, match="5 values for 6 slots"):
+        frame.at(42, np.zeros(5))
+    with pytest.raises(CdrError, match="found 2 times, once expected"):
+        Restampable(lambda s: marker_array(make, s, shapes(slots[0], slots[0], slots[2:])),
+                    interfaces.MARKER_ARRAY, 2, slots[:1])
+    with pytest.raises(CdrError, match="found 0 times, once expected"):
+        Restampable(lambda s: marker_array(make, s, shapes(0.0, 0.0, np.zeros(4))),
+                    interfaces.MARKER_ARRAY, 2, slots[:1])

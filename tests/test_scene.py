@@ -88,3 +88,24 @@ def test_animate_draws_one_run(rigtwin, tmp_path):
     rigtwin("simulate", "vdt-8g", "--animate", "--repeats", "2", "--out",
             str(tmp_path / "x")).assert_one_line_error("--animate")
     assert not (tmp_path / "x").exists()
+
+
+@pytest.mark.parametrize("name", ["drop-3m05", "drop-3m05-articulated", "vdt-10g-articulated"])
+def test_the_scene_frames_from_one_template_are_the_messages_built_per_frame(name, monkeypatch):
+    """Each frame's bytes, its template refilled, are those of its MarkerArray built and encoded
+    on its own, across the chunks the frames' numbers are worked out in."""
+    from msgs_py import interfaces
+    from msgs_py.cdr import encode, make
+    from msgs_py.messages import marker_array
+    from sim_nodes import scene_messages
+
+    monkeypatch.setattr(scene_messages, "CHUNK_FRAMES", 100)
+    scenario = load_scenario(name)
+    scene = scene_of(scenario, simulate(scenario).raw)
+    frames = scene_messages.SceneFrames(scene)
+    n = len(frames)
+    assert n == scene.times.size > 200
+    for f in (0, 1, 99, 100, 101, n // 2, n - 1, 3):  # forward across chunks, then back
+        stamp_ns = 1_797_907_795_000_000_000 + f * 1_000_000
+        assert frames.at(f, stamp_ns) == encode(marker_array(make, stamp_ns, markers(scene, f)),
+                                                interfaces.MARKER_ARRAY), f

@@ -10,7 +10,7 @@ import os
 import shutil
 import struct
 import tempfile
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -643,7 +643,7 @@ def write_channelset_bag(path: str | os.PathLike, chset: ChannelSet, *, test_id:
                          custom_data: dict[str, str] | None = None,
                          filtered: ChannelSet | None = None,
                          first_sample_index: int | None = None,
-                         scene: Sequence[tuple[float, Sequence[Mapping]]] = ()) -> Path:
+                         scene: Sequence[tuple[float, Callable[[int], bytes]]] = ()) -> Path:
     """Write a channel set as sample-block topics (+ events, + a final criteria report).
 
     ``filtered`` (same time base) adds the filtered stage beside ``chset``'s, as a recording
@@ -651,8 +651,9 @@ def write_channelset_bag(path: str | os.PathLike, chset: ChannelSet, *, test_id:
     ``first_sample_index``: the index the ARMED event announces for the test's streams (a
     recording whose streams start later than that lacks their beginning); by default the
     channel set's own first sample.
-    ``scene``: (test time s, markers) frames of the side view, written to the scene topic as
-    ``visualization_msgs/MarkerArray`` (:func:`msgs_py.messages.marker_array`).
+    ``scene``: (test time s, frame) of the side view, ``frame(stamp_ns)`` the CDR bytes of its
+    ``visualization_msgs/MarkerArray`` at that stamp (sim_nodes.scene_messages.SceneFrames),
+    written to the scene topic.
     """
     from msgs_py.blocks import block_size_for, iter_blocks
 
@@ -684,9 +685,8 @@ def write_channelset_bag(path: str | os.PathLike, chset: ChannelSet, *, test_id:
                 for block in blocks:
                     bag.write(topic_fn(block.channel_id), interfaces.SAMPLE_BLOCK, t_ns,
                               messages.sample_block(bag.make, block, t_ns, test_id))
-        for t, markers in scene:
-            bag.write(topics.scene_topic(), interfaces.MARKER_ARRAY, stamp(t),
-                      messages.marker_array(bag.make, stamp(t), markers))
+        for t, frame in scene:
+            bag.write_cdr(topics.scene_topic(), interfaces.MARKER_ARRAY, stamp(t), frame(stamp(t)))
         t_end = chset.t0 + chset.n_samples / chset.fs
         if "end" in events:
             bag.write(topics.events_topic(), interfaces.TEST_EVENT, stamp(t_end),

@@ -69,27 +69,51 @@ class Restampable:
     publishing costs a copy of bytes, not the conversion of a message object.
 
     ``build(stamp_ns)`` makes the message (a :mod:`msgs_py.messages` builder given this module's
-    ``make``); ``n_stamps`` is how many header stamps it holds (checked)."""
+    ``make``); ``n_stamps`` is how many header stamps it holds (checked). ``slots``: float64
+    values ``build`` put in the message's fields, each once (checked), whose places :meth:`at`
+    fills with a frame's own numbers: one encoded message then serves every frame of the same
+    shape (:func:`slot_values` gives values no real field holds)."""
 
-    def __init__(self, build, typename: str, n_stamps: int) -> None:
+    def __init__(self, build, typename: str, n_stamps: int, slots=()) -> None:
         sec, nanosec = _SENTINEL_STAMP
         self._raw = encode(build(sec * 1_000_000_000 + nanosec), typename)
-        needle = struct.pack("<iI", sec, nanosec)
+        self._offsets = self._places(struct.pack("<iI", sec, nanosec), n_stamps,
+                                     f"{typename}: {{}} header stamps found, {n_stamps} expected")
+        where = []
+        for value in np.asarray(slots, dtype="<f8").tolist():
+            where += self._places(struct.pack("<d", value), 1,
+                                  f"{typename}: the value {value!r} found {{}} times, once expected")
+        # the bytes of each slot, in slot order
+        self._slot_bytes = (np.asarray(where, dtype=np.intp)[:, None] + np.arange(8)).ravel()
+
+    def _places(self, needle: bytes, expected: int, error: str) -> list[int]:
         offsets, at = [], self._raw.find(needle)
         while at >= 0:
             offsets.append(at)
             at = self._raw.find(needle, at + 1)
-        if len(offsets) != n_stamps:
-            raise CdrError(f"{typename}: {len(offsets)} header stamps found, {n_stamps} expected")
-        self._offsets = offsets
+        if len(offsets) != expected:
+            raise CdrError(error.format(len(offsets)))
+        return offsets
 
-    def at(self, stamp_ns: int) -> bytes:
-        """The message's bytes with every header stamp set to ``stamp_ns``."""
+    def at(self, stamp_ns: int, values=None) -> bytes:
+        """The message's bytes with every header stamp set to ``stamp_ns`` and, given
+        ``values`` (one per slot, in their order), the slots' places holding them."""
         buf = bytearray(self._raw)
         packed = struct.pack("<iI", *divmod(int(stamp_ns), 1_000_000_000))
         for o in self._offsets:
             buf[o:o + 8] = packed
+        if values is not None:
+            numbers = np.ascontiguousarray(values, dtype="<f8").ravel()
+            if numbers.size * 8 != self._slot_bytes.size:
+                raise ValueError(f"{numbers.size} values for {self._slot_bytes.size // 8} slots")
+            np.frombuffer(buf, dtype=np.uint8)[self._slot_bytes] = numbers.view(np.uint8)
         return bytes(buf)
+
+
+def slot_values(n: int) -> np.ndarray:
+    """``n`` distinct float64 values for :class:`Restampable`'s slots: finite, near the largest
+    double (1.2e308 and up), so no measured quantity, pose or coordinate holds one."""
+    return (np.arange(n, dtype="<u8") + np.uint64(0x7FE5_A5A5_0000_0000)).view("<f8")
 
 
 def make(typename: str, **fields: Any):

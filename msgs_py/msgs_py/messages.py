@@ -229,6 +229,13 @@ MARKER = "visualization_msgs/msg/Marker"
 MARKER_KINDS = {"line_strip": 4, "line_list": 5}  # visualization_msgs/Marker type constants
 
 
+def pitch_quaternion(theta):
+    """(y, w) of the unit quaternion of a pitch ``theta`` in the x-z plane (θ > 0 turns +x
+    towards +z: a rotation of −θ about +y; its x and z are 0); a float or an array."""
+    half = -0.5 * np.asarray(theta, dtype=float)
+    return np.sin(half), np.cos(half)
+
+
 def marker_array(make: Make, stamp_ns: int, markers: Sequence[Mapping[str, Any]],
                  frame_id: str = "rig"):
     """A ``visualization_msgs/MarkerArray`` of a side view in the x-z plane (y = 0).
@@ -240,11 +247,10 @@ def marker_array(make: Make, stamp_ns: int, markers: Sequence[Mapping[str, Any]]
     out = []
     for m in markers:
         x, z, theta = (float(v) for v in m["pose"])
-        half = -0.5 * theta
+        qy, qw = (float(q) for q in pitch_quaternion(theta))
         pose = make("geometry_msgs/msg/Pose",
                     position=make("geometry_msgs/msg/Point", x=x, y=0.0, z=z),
-                    orientation=make("geometry_msgs/msg/Quaternion", x=0.0, y=math.sin(half),
-                                     z=0.0, w=math.cos(half)))
+                    orientation=make("geometry_msgs/msg/Quaternion", x=0.0, y=qy, z=0.0, w=qw))
         points = [make("geometry_msgs/msg/Point", x=float(px), y=0.0, z=float(pz))
                   for px, pz in np.asarray(m["points"], dtype=float)]
         r, g, b, a = (float(v) for v in m["rgba"])

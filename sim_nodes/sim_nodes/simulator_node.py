@@ -11,11 +11,10 @@ import time
 from rigtwin_interfaces.msg import TestEvent
 from visualization_msgs.msg import MarkerArray
 
-from msgs_py import interfaces, topics
+from msgs_py import topics
 from msgs_py.blocks import block_size_for, iter_blocks
 from msgs_py.catalogue import CATALOGUE
-from msgs_py.cdr import Restampable, make
-from msgs_py.messages import marker_array, test_event
+from msgs_py.messages import test_event
 from msgs_py.ros.messages import live
 from msgs_py.ros.node import RigNode
 from msgs_py.ros.params import (
@@ -30,8 +29,9 @@ from msgs_py.ros.params import (
 from msgs_py.ros.runtime import LATCHED_QOS, SCENE_QOS, run_node, stop_soon
 from msgs_py.ros.streams import StreamPublisher, stream_topics
 from msgs_py.runs import new_run_id
+from sim_nodes.scene_messages import SceneFrames
 from sim_nodes.solver import load_scenario, simulate
-from sim_nodes.solver.scene import SCENE_RATE_HZ, markers, scene_of
+from sim_nodes.solver.scene import SCENE_RATE_HZ, scene_of
 
 
 class SimulatorNode(RigNode):
@@ -113,6 +113,7 @@ class SimulatorNode(RigNode):
         self._wait_announced = float(g("announce_window")) > 0
         self._blocks = iter_blocks(chset, self.block_size)
         self._scene = self._scene_frames(float(g("scene_rate")))
+        self._scene_next = 0  # the next frame to publish
         self.scene_pub = self.create_publisher(MarkerArray, topics.scene_topic(self.ns), SCENE_QOS) \
             if self._scene else None
         self._pending = None
@@ -130,20 +131,12 @@ class SimulatorNode(RigNode):
         self.finished = False
         self._timer = self.create_timer(0.001, self._tick)
 
-    def _scene_frames(self, rate: float) -> list[tuple[int, Restampable]]:
-        """(sample index, frame) of every scene frame, encoded before the test starts (the run
-        is known in full): during the test a frame only gets its stamps and goes out as bytes
-        (a MarkerArray object converted per frame cost a third of a core at 1 kHz)."""
+    def _scene_frames(self, rate: float) -> SceneFrames | None:
+        """The scene's frames as MarkerArray bytes (one template restamped and refilled per
+        frame: a message object converted per frame cost more than real time at 1 kHz)."""
         if rate <= 0:
-            return []
-        scene = scene_of(self.scenario, self.result.raw, rate)
-        frames = []
-        for f, index in enumerate(scene.sample_index):
-            shapes = markers(scene, f)
-            frames.append((int(index), Restampable(
-                lambda stamp_ns, shapes=shapes: marker_array(make, stamp_ns, shapes),
-                interfaces.MARKER_ARRAY, len(shapes))))
-        return frames
+            return None
+        return SceneFrames(scene_of(self.scenario, self.result.raw, rate))
 
     # -- the test, step by step ------------------------------------------------------------
     def _unmatched_consumers(self) -> list[str]:
@@ -219,10 +212,13 @@ class SimulatorNode(RigNode):
             self.published_blocks += len(blocks)
             self._pending = None
             # the scene frames of this block period go out with it
-            while self._scene and self._scene[0][0] < first_index + self.block_size:
-                index, frame = self._scene.pop(0)
-                self.scene_pub.publish(frame.at(
-                    self._stamp0_ns + int(round((index - chset.first_index) / chset.fs * 1e9))))
+            scene = self._scene
+            while scene and self._scene_next < len(scene) \
+                    and scene.sample_index[self._scene_next] < first_index + self.block_size:
+                index = int(scene.sample_index[self._scene_next])
+                self.scene_pub.publish(scene.at(self._scene_next, self._stamp0_ns + int(
+                    round((index - chset.first_index) / chset.fs * 1e9))))
+                self._scene_next += 1
 
     def _finish(self) -> None:
         chset = self.result.channels

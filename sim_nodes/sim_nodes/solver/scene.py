@@ -12,7 +12,8 @@ stands on: a schematic of the lumped chain, as a lumped-mass diagram draws it, a
 run's own displacements.
 
 Pure numpy: no ROS types; :func:`markers` gives each frame as plain marker descriptions that
-:func:`msgs_py.messages.marker_array` turns into a ``visualization_msgs/MarkerArray``.
+:func:`msgs_py.messages.marker_array` turns into a ``visualization_msgs/MarkerArray``
+(sim_nodes.scene_messages: every frame's bytes from one such message).
 """
 from __future__ import annotations
 
@@ -76,15 +77,18 @@ class Scene:
     outlines: tuple[Outline, ...]
     links: tuple[Link, ...]
 
-    def world(self, frame: int, body: int, points: np.ndarray) -> np.ndarray:
-        """Rig-frame (x, z) of body-frame ``points`` (P, 2) at ``frame`` (body -1: the base)."""
+    def world(self, frame, body: int, points: np.ndarray) -> np.ndarray:
+        """Rig-frame (x, z) of body-frame ``points`` (P, 2) at ``frame`` (body -1: the base):
+        (P, 2), or (F, P, 2) for an index array or a slice of frames."""
         points = np.asarray(points, dtype=float).reshape(-1, 2)
         if body < 0:
-            return points + self.base[frame]
-        x, z, theta = self.poses[frame, body]
-        c, s = math.cos(theta), math.sin(theta)
-        return np.column_stack((x + c * points[:, 0] - s * points[:, 1],
-                                z + s * points[:, 0] + c * points[:, 1]))
+            base = self.base[frame]
+            return points + (base[:, None, :] if base.ndim == 2 else base)
+        pose = self.poses[frame, body]
+        x, z, theta = (pose[..., i, None] for i in range(3))
+        c, s = np.cos(theta), np.sin(theta)
+        return np.stack((x + c * points[:, 0] - s * points[:, 1],
+                         z + s * points[:, 0] + c * points[:, 1]), axis=-1)
 
     def segment(self, frame: int, link: Link) -> np.ndarray:
         """(2, 2) rig-frame ends of ``link`` at ``frame``."""
@@ -270,23 +274,45 @@ def scene_of(scenario: Scenario, raw: RawResult, rate_hz: float = SCENE_RATE_HZ)
                  poses, base, outlines, links)
 
 
-def markers(scene: Scene, frame: int) -> list[dict]:
-    """Plain marker descriptions of one frame (rig frame, y = 0 is the sagittal plane): each a
-    dict with ``id``, ``ns``, ``kind`` ('line_strip' | 'line_list'), ``pose`` (x, z, θ),
-    ``points`` (P, 2) in the marker's frame, ``rgba`` and ``width`` (m)."""
-    out = []
+def outline_poses(scene: Scene, frames=slice(None)) -> np.ndarray:
+    """(F, n_outlines, 3): the pose (x, z, θ) each outline is drawn at in ``frames`` (an index
+    array or a slice of the scene's frames): its body's, or the base's position with θ 0."""
+    poses = scene.poses[frames]
+    out = np.zeros((poses.shape[0], len(scene.outlines), 3))
     for k, o in enumerate(scene.outlines):
-        pts = np.vstack((o.points, o.points[:1])) if o.closed else o.points
-        pose = tuple(scene.poses[frame, o.body]) if o.body >= 0 else (*scene.base[frame], 0.0)
-        out.append({"id": k, "ns": o.name, "kind": "line_strip", "pose": pose, "points": pts,
-                    "rgba": COLORS[o.role], "width": 0.012 if o.role == "occupant" else 0.008})
-    for k, link in enumerate(scene.links, start=len(scene.outlines)):
-        out.append({"id": k, "ns": link.name, "kind": "line_list", "pose": (0.0, 0.0, 0.0),
-                    "points": scene.segment(frame, link), "rgba": COLORS[link.role],
-                    "width": 0.006})
+        if o.body >= 0:
+            out[:, k] = poses[:, o.body]
+        else:
+            out[:, k, :2] = scene.base[frames]
     return out
 
 
-def scene_frames(scene: Scene) -> list[tuple[float, list[dict]]]:
-    """Every frame as (test time s, :func:`markers`)."""
-    return [(float(t), markers(scene, f)) for f, t in enumerate(scene.times)]
+def link_ends(scene: Scene, frames=slice(None)) -> np.ndarray:
+    """(F, n_links, 2, 2): the rig-frame (x, z) of each link's two ends in ``frames``
+    (:meth:`Scene.segment` for many frames at once)."""
+    out = np.zeros((scene.poses[frames].shape[0], len(scene.links), 2, 2))
+    for k, link in enumerate(scene.links):
+        for end, (body, point) in enumerate(zip(link.bodies, link.points, strict=True)):
+            out[:, k, end] = scene.world(frames, body, point)[:, 0]
+    return out
+
+
+def markers(scene: Scene, frame: int) -> list[dict]:
+    """Plain marker descriptions of one frame (rig frame, y = 0 is the sagittal plane): each a
+    dict with ``id``, ``ns``, ``kind`` ('line_strip' | 'line_list'), ``pose`` (x, z, θ),
+    ``points`` (P, 2) in the marker's frame, ``rgba`` and ``width`` (m). The outlines come
+    first, then the links; only the outlines' poses (:func:`outline_poses`) and the links'
+    points (:func:`link_ends`) change from frame to frame."""
+    poses, ends = outline_poses(scene, [frame])[0], link_ends(scene, [frame])[0]
+    out = []
+    for k, o in enumerate(scene.outlines):
+        pts = np.vstack((o.points, o.points[:1])) if o.closed else o.points
+        out.append({"id": k, "ns": o.name, "kind": "line_strip", "pose": tuple(poses[k]),
+                    "points": pts, "rgba": COLORS[o.role],
+                    "width": 0.012 if o.role == "occupant" else 0.008})
+    for k, link in enumerate(scene.links):
+        out.append({"id": len(scene.outlines) + k, "ns": link.name, "kind": "line_list",
+                    "pose": (0.0, 0.0, 0.0), "points": ends[k], "rgba": COLORS[link.role],
+                    "width": 0.006})
+    return out
+

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import argparse
+import functools
 import sys
 import time
 from pathlib import Path
@@ -39,9 +40,10 @@ def run(args: argparse.Namespace) -> int:
     from rig_nodes.core.cfc import LIVE_CFC, default_cfc, filter_channelset
     from rig_nodes.core.io.atomic import atomic_directory
     from rig_nodes.report.json_report import criteria_of_raw, write_json
+    from sim_nodes.scene_messages import SceneFrames
     from sim_nodes.solver import load_scenario, simulate, simulate_batch
     from sim_nodes.solver.repeats import average, draw_repeats
-    from sim_nodes.solver.scene import scene_frames, scene_of
+    from sim_nodes.solver.scene import scene_of
 
     if args.animate and args.repeats:
         raise InputError("--animate draws one run: not with --repeats")
@@ -58,6 +60,11 @@ def run(args: argparse.Namespace) -> int:
 
     cells = scenario.get("specimen.cells") if scenario.has("specimen.cells") else None
     scene = scene_of(scenario, results[0].raw) if not args.repeats else None
+
+    def scene_messages() -> list:
+        """Each scene frame's time and its MarkerArray bytes by stamp."""
+        frames = SceneFrames(scene)
+        return [(float(t), functools.partial(frames.at, f)) for f, t in enumerate(scene.times)]
 
     def write(folder: Path, raw: ChannelSet, events: dict[str, float], energy=None) -> list[dict]:
         # the bag's filtered stage is what the live filter node publishes (CFC 180); each
@@ -85,7 +92,7 @@ def run(args: argparse.Namespace) -> int:
             write_channelset_bag(folder / scenario.name, raw, test_id=scenario.name,
                                  scenario=scenario.name, events=events, criteria=criteria,
                                  filtered=filtered, filter_type=FILTER_CFC_SAE, cfc_class=LIVE_CFC,
-                                 scene=scene_frames(scene) if scene is not None else ())
+                                 scene=scene_messages() if scene is not None else ())
         write_json(folder / "report.json", report)
         return criteria
 
