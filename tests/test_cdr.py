@@ -196,6 +196,8 @@ def test_a_restampable_frame_takes_its_numbers_into_its_slots():
             interfaces.MARKER_ARRAY)
     with pytest.raises(ValueError, match="5 values for 6 slots"):
         frame.at(42, np.zeros(5))
+    with pytest.raises(ValueError, match="0 values for 6 slots"):
+        frame.at(42)
     with pytest.raises(CdrError, match="found 2 times, once expected"):
         Restampable(lambda s: marker_array(make, s, shapes(slots[0], slots[0], slots[2:])),
                     interfaces.MARKER_ARRAY, 2, slots[:1])

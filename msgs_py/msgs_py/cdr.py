@@ -102,8 +102,8 @@ class Restampable:
         packed = struct.pack("<iI", *divmod(int(stamp_ns), 1_000_000_000))
         for o in self._offsets:
             buf[o:o + 8] = packed
-        if values is not None:
-            numbers = np.ascontiguousarray(values, dtype="<f8").ravel()
+        if values is not None or self._slot_bytes.size:  # a slot's value is no frame's number
+            numbers = np.ascontiguousarray(() if values is None else values, dtype="<f8").ravel()
             if numbers.size * 8 != self._slot_bytes.size:
                 raise ValueError(f"{numbers.size} values for {self._slot_bytes.size // 8} slots")
             np.frombuffer(buf, dtype=np.uint8)[self._slot_bytes] = numbers.view(np.uint8)
