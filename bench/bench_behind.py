@@ -101,12 +101,14 @@ def _share(samples: list[tuple[float, float]], t0: float, t1: float) -> float | 
 
 
 def _bag_times(bag: Path) -> dict[str, float | None]:
-    """From the bag: ARMED's and END's acquisition times, the log time of the last raw sample
-    message written, the filter's "complete" diagnostic (all in wall s)."""
+    """From the bag: the acquisition time of the streams' first sample (from ARMED, which is
+    stamped at its own test time, the armed lead before the release: not the stream's start)
+    and of END, the log time of the last raw sample message written, the filter's "complete"
+    diagnostic (all in wall s)."""
     from msgs_py import interfaces, messages, topics
     from msgs_py.bags import open_bag
 
-    out: dict[str, float | None] = {"armed": None, "end": None, "last_raw": None,
+    out: dict[str, float | None] = {"start": None, "end": None, "last_raw": None,
                                     "filter_done": None}
     with open_bag(bag) as reader:
         wanted = [c for c in reader.connections
@@ -120,8 +122,11 @@ def _bag_times(bag: Path) -> dict[str, float | None]:
             msg = reader.deserialize(raw, conn.msgtype)
             stamp = msg.header.stamp.sec + msg.header.stamp.nanosec / 1e9
             if conn.msgtype == interfaces.TEST_EVENT:
-                if (name := messages.event_name(msg)) in ("armed", "end"):
-                    out[name] = stamp
+                name = messages.event_name(msg)
+                if name == "armed" and (first := messages.first_sample_of(msg)) is not None:
+                    out["start"] = stamp + first / msg.sample_rate - msg.test_time
+                elif name == "end":
+                    out["end"] = stamp
             elif out["filter_done"] is None and any(
                     s.name.endswith("cfc_filter") and s.message.startswith("raw samples")
                     for s in msg.status):
@@ -176,7 +181,7 @@ def run_once(tmp: Path, n_channels: int, test_s: float = TEST_S,
     times = _bag_times(bag)
     sim, evaluator, recorder = (log_lines(logs / f"{n}.log")
                                 for n in ("simulator", "evaluator", "recorder"))
-    armed, end, end_out = times["armed"], times["end"], _first(sim, r"^test .*: published")
+    start, end, end_out = times["start"], times["end"], _first(sim, r"^test .*: published")
     since = end_out or end
 
     def after(t: float | None, ref: float | None = since) -> float | None:
@@ -187,16 +192,16 @@ def run_once(tmp: Path, n_channels: int, test_s: float = TEST_S,
     behind_s = [float(m.group(1)) for _, text in evaluator if (m := _BEHIND_S.match(text))]
     lag = {"simulator": after(end_out, end), "cfc_filter": after(times["filter_done"]),
            "evaluator": after(final[0]), "recorder": after(times["last_raw"])}
-    record_s = None if armed is None or end is None else end - armed
+    record_s = None if start is None or end is None else end - start
     # CPU over the stream as it went out (from its first sample to END)
-    share = {n: (None if armed is None or since is None else _share(cpu.get(n, []), armed, since))
+    share = {n: (None if start is None or since is None else _share(cpu.get(n, []), start, since))
              for n in NODES}
     limit = None if record_s is None else LAG_LIMIT_FRACTION * record_s
     return {"channels": n_channels, "loadavg": [round(v, 2) for v in load],
             "record_s": None if record_s is None else round(record_s, 3),
             # what the simulator delivered: n × 12.5 kHz when it keeps up with the wall clock
             "delivered_msamples_per_s": (None if record_s is None or end_out is None else
-                                         round(n_channels * FS * record_s / (end_out - armed) / 1e6, 3)),
+                                         round(n_channels * FS * record_s / (end_out - start) / 1e6, 3)),
             "lag_s": lag, "cpu_share": {n: None if v is None else round(v, 3)
                                         for n, v in share.items()},
             "behind": [n for n in NODES if limit is None

@@ -71,3 +71,25 @@ def test_the_sweep_reads_how_far_behind_the_evaluator_says_it_is():
     s.end(125)
     m = _BEHIND_S.match(s.behind())
     assert m is not None and float(m.group(1)) == pytest.approx(0.75)
+
+
+def test_the_stream_starts_at_its_first_sample_not_at_armed(tmp_path):
+    """ARMED is stamped at its own test time, the armed lead before the release: the sweep
+    once took it for the stream's start, so a 10 s test counted as a 15.8 s record and no CPU
+    share was measured (the first CPU sample came after that instant)."""
+    from bench.bench_behind import _bag_times
+    from msgs_py import interfaces, messages, topics
+    from msgs_py.bags import BagWriter
+
+    fs, first, stamp0 = 12500.0, -625, 1_797_900_000_000_000_000  # the stream starts at -50 ms
+    armed_at = -5.74  # test time of ARMED: release less the armed lead
+    armed_stamp = stamp0 + round((armed_at - first / fs) * 1e9)
+    end_stamp = stamp0 + 2_000_000_000
+    with BagWriter(tmp_path / "bag") as bag:
+        bag.write(topics.events_topic(), interfaces.TEST_EVENT, armed_stamp, messages.test_event(
+            bag.make, "armed", armed_stamp, "t", "drop-3m05", armed_at, fs, first))
+        bag.write(topics.events_topic(), interfaces.TEST_EVENT, end_stamp, messages.test_event(
+            bag.make, "end", end_stamp, "t", "drop-3m05", 1.95, fs))
+    times = _bag_times(tmp_path / "bag")
+    assert times["start"] == pytest.approx(stamp0 / 1e9, abs=1e-6)
+    assert times["end"] - times["start"] == pytest.approx(2.0, abs=1e-6)
