@@ -1,6 +1,7 @@
 """What every rigtwin node shares: QoS profiles, gap diagnostics and a clean ``main()``."""
 from __future__ import annotations
 
+import gc
 import signal
 import sys
 import time
@@ -195,6 +196,9 @@ def run_node(factory: Callable[[], Node], args: list[str] | None = None) -> int:
     stop = _StopRequest()
     try:
         node = factory()
+        # what the imports and the node's set-up made lives as long as the process: out of the
+        # collector's sight, whose full passes over it took ~10 % of a busy evaluator's time
+        gc.freeze()
         executor = make_executor()
         executor.add_node(node)
         while rclpy.ok() and not stop.requested and not getattr(node, "done", False):

@@ -509,6 +509,15 @@ def _classed(c: Criterion, channels: Mapping, classes: Mapping[str, int | None])
     return dataclasses.replace(c, cfc=cfc, note=f"{c.note}; {note}" if c.note else note)
 
 
+def warm_up(channels: Iterable[str]) -> None:
+    """Load the compiled kernels :func:`evaluate_raw` runs on ``channels`` now (the first call
+    costs ~0.2 s, ~50 times a later one), not in a live test's first report: one call on a
+    short synthetic record at the lowest rate every CFC class takes, its result dropped."""
+    fs = 10.0 * max(CFC_CLASSES)
+    wave = np.sin(np.linspace(0.0, 3.0, pad_samples(fs) + 64))
+    evaluate_raw({cid: wave for cid in channels}, fs)
+
+
 def evaluate_raw(channels: Mapping[str, np.ndarray], fs: float, t0: float = 0.0,
                  limits: DropLimits | None = None, variant: str = "sae",
                  cfc: int | None = None, names: Iterable[str] | None = None) -> list[Criterion]:

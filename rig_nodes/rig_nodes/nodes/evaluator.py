@@ -27,7 +27,7 @@ from msgs_py.ros.params import (
 )
 from msgs_py.ros.runtime import LATCHED_QOS, GapReporter, run_node
 from msgs_py.ros.streams import subscribe_stream
-from rig_nodes.core.criteria import evaluate, evaluate_raw
+from rig_nodes.core.criteria import evaluate, evaluate_raw, warm_up
 from rig_nodes.report.json_report import criteria_dicts, judged, overall_verdict, write_json
 
 
@@ -61,6 +61,8 @@ class EvaluatorNode(RigNode):
         self.pub = self.create_publisher(CriteriaReport, topics.criteria_topic(ns), LATCHED_QOS)
         subscribe_stream(self, source, ns, self.channels, self.on_blocks, values["reliability"])
         self.create_subscription(TestEvent, topics.events_topic(ns), self.on_event, LATCHED_QOS)
+        # ready once the criteria's kernels are (the simulator waits for the announcement)
+        warm_up(self.channels)
         self.announce(ns, source)
         self.report_every(values["report_period"], self.on_timer)
         self.liveness = Liveness(values["stale_after"])
