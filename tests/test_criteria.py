@@ -415,3 +415,20 @@ def test_drop_limits_validation():
         DropLimits(bottoming_tolerance_m=0.2)
     with pytest.raises(CriteriaInputError, match="clip_mode"):
         DropLimits(clip_mode="peak")
+
+
+def test_the_evaluators_warm_up_takes_any_channels_it_may_be_given():
+    """An evaluator warms its criteria's kernels on its own channel list before it announces
+    itself: every catalogue channel, none, or a lab's extension channel the criteria do not
+    read; nothing is returned or kept (a criteria run afterwards is that of a fresh process)."""
+    from msgs_py.catalogue import CATALOGUE
+    from rig_nodes.core.criteria import evaluate_raw, warm_up
+
+    for channels in ([], list(CATALOGUE), ["aux_az_01", "lumbar_fz"]):
+        assert warm_up(channels) is None
+    fs = 12500.0
+    t = np.arange(3000) / fs
+    pulse = {"lumbar_fz": 5000.0 * np.sin(np.pi * t / t[-1])}
+    values = {c.name: c.value for c in evaluate_raw(pulse, fs)}
+    warm_up(["lumbar_fz"])
+    assert {c.name: c.value for c in evaluate_raw(pulse, fs)} == values
