@@ -271,3 +271,20 @@ def test_command_line_offers_the_alignments_of_the_core():
     from rig_nodes.core.compare.sets import ALIGNMENTS
 
     assert CLI_ALIGNMENTS == ALIGNMENTS
+
+
+def test_the_comparators_warm_up_leaves_no_trace_in_later_scores():
+    """A comparator loads the scores' kernels before it announces itself; a comparison after
+    it scores as one in a fresh process would (the same numbers)."""
+    from rig_nodes.core.compare.sets import warm_up
+
+    fs = 12500.0
+    t = np.arange(2000) / fs
+
+    def sides():
+        return (ChannelSet(fs, -0.05, {"lumbar_fz": 1000.0 * np.sin(40.0 * t)}),
+                ChannelSet(fs, -0.05, {"lumbar_fz": 1000.0 * np.sin(40.0 * t + 0.1)}))
+
+    before = compare_sets(*sides()).channel_scores()
+    assert warm_up() is None
+    assert compare_sets(*sides()).channel_scores() == before

@@ -33,6 +33,7 @@ from rig_nodes.core.compare.sets import (
     completeness_record,
     default_alignment,
     side_completeness,
+    warm_up,
 )
 
 
@@ -101,6 +102,7 @@ class ComparatorNode(RigNode):
                                      lambda m, s=side: self.on_event(s, m), LATCHED_QOS)
         self.report_every(g("report_period"), self.on_timer)
         self.create_timer(min(0.01, stale_after / 4), self.on_watch)
+        warm_up()  # ready once the scores' kernels are (the simulator waits for the announcement)
         self.announce(g("namespace"), stage)
         self.changed = False
         self.last_news: float | None = None  # monotonic time of either side's last news

@@ -6,6 +6,8 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
+import numpy as np
+
 from msgs_py.channelset import ChannelSet
 from msgs_py.messages import ChannelScores
 from rig_nodes.core.compare import ComparisonError, align_by_threshold, common_grid, compare_channel
@@ -89,6 +91,16 @@ def describe_alignment(alignment: dict) -> str:
     source = f"{alignment.get('event') or 'impact'} events" if method == "events" \
         else f"threshold crossing on {alignment.get('channel')}"
     return f"aligned by {source}, test shifted by {(0.0 - alignment['lag_s']) * 1e3:+.3f} ms"
+
+
+def warm_up() -> None:
+    """Load the compiled kernels a comparison runs (ISO/TS 18571's, the wavelets') now: the
+    first :func:`compare_sets` costs ~0.25 s against ~0.05 s for the next, and a comparator
+    should not pay it in a live test's first running comparison. One channel, 1000 samples,
+    its scores dropped."""
+    t = np.arange(1000) / 10_000.0
+    compare_sets(ChannelSet(10_000.0, 0.0, {"warm_up": np.sin(40.0 * t)}),
+                 ChannelSet(10_000.0, 0.0, {"warm_up": np.sin(40.0 * t + 0.1)}))
 
 
 def compare_sets(reference: ChannelSet, test: ChannelSet, channels: list[str] | None = None, *,
