@@ -87,8 +87,7 @@ class RigNode(Node):
         super().__init__(name, **node_options)
         self.done = False  # run_node stops the node between callbacks once it is set
         self.gate = RunGate()
-        self._announcers: dict[str, Any] = {}  # namespace -> its rig/consumers publisher
-        self._receipts: dict[str, Any] = {}  # namespace -> its rig/receipts publisher
+        self._latched: dict[str, Any] = {}  # topic -> the latched String publisher saying on it
 
     def report_every(self, period_s: float, callback: Callable[[], None]) -> None:
         """(Re)start the node's report timer (``self.timer``) at ``period_s``: a changed
@@ -130,23 +129,23 @@ class RigNode(Node):
         what it takes, with PENDING while its own output is not matched yet): the simulator of
         the same run waits until every consumer announced for its run is matched, and none is
         pending, before ARMED, also across hosts, where discovery takes longer."""
-        pub = self._announcers.get(namespace)
-        if pub is None:
-            pub = self._announcers[namespace] = self.create_publisher(
-                String, topics.consumers_topic(namespace), LATCHED_QOS)
-        pub.publish(String(data=announcement(self.get_fully_qualified_name(), role,
-                                             self.gate.wanted)))
+        self._say(topics.consumers_topic(namespace),
+                  announcement(self.get_fully_qualified_name(), role, self.gate.wanted))
 
     def acknowledge(self, namespace: str, kind: str, test_id: str, run_id: str) -> None:
         """Say on rig/receipts (latched) that this node holds the final ``kind`` report of
         ``test_id`` of ``run_id``. Its publisher waits for this before it ends: a matched
         subscription proves nothing where two graphs on one domain have nodes of the same
         names, and discovery is not symmetric (its own recorder may not be known to it yet)."""
-        pub = self._receipts.get(namespace)
+        self._say(topics.receipts_topic(namespace),
+                  receipt(self.get_fully_qualified_name(), run_id, kind, test_id))
+
+    def _say(self, topic: str, text: str) -> None:
+        """Publish ``text`` latched on ``topic``, through one publisher per topic."""
+        pub = self._latched.get(topic)
         if pub is None:
-            pub = self._receipts[namespace] = self.create_publisher(
-                String, topics.receipts_topic(namespace), LATCHED_QOS)
-        pub.publish(String(data=receipt(self.get_fully_qualified_name(), run_id, kind, test_id)))
+            pub = self._latched[topic] = self.create_publisher(String, topic, LATCHED_QOS)
+        pub.publish(String(data=text))
 
     def keep_final_report_params(self, values: dict[str, Any], namespace: str) -> None:
         """Keep the :func:`final_report_params` of ``values`` for :meth:`end_after_final`;
