@@ -207,8 +207,7 @@ class SimulatorNode(RigNode):
             offset = first_index - chset.first_index
             if (offset + self.block_size) / chset.fs > elapsed:
                 return
-            stamp_ns = self._stamp0_ns + int(round(offset / chset.fs * 1e9))
-            self.streams.publish(blocks, stamp_ns, self.test_id, self.run_id)
+            self.streams.publish(blocks, self._stamp_of(first_index), self.test_id, self.run_id)
             self.published_blocks += len(blocks)
             self._pending = None
             # the scene frames of this block period go out with it
@@ -216,9 +215,14 @@ class SimulatorNode(RigNode):
             while scene and self._scene_next < len(scene) \
                     and scene.sample_index[self._scene_next] < first_index + self.block_size:
                 index = int(scene.sample_index[self._scene_next])
-                self.scene_pub.publish(scene.at(self._scene_next, self._stamp0_ns + int(
-                    round((index - chset.first_index) / chset.fs * 1e9))))
+                self.scene_pub.publish(scene.at(self._scene_next, self._stamp_of(index)))
                 self._scene_next += 1
+
+    def _stamp_of(self, index: int) -> int:
+        """Header stamp (ns) of the message whose first sample is ``index``: its acquisition
+        time on the wall clock of the test's start."""
+        chset = self.result.channels
+        return self._stamp0_ns + int(round((index - chset.first_index) / chset.fs * 1e9))
 
     def _finish(self) -> None:
         chset = self.result.channels
