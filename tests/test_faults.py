@@ -22,7 +22,7 @@ from msgs_py.cdr import decode_blocks
 from msgs_py.messages import completeness_of, criterion_from_message
 from msgs_py.ros.runtime import DIAGNOSTICS_QOS, LATCHED_QOS, STREAM_QOS
 from rig_nodes.nodes.graph import Graph, twin_parameters
-from tests.waiting import Spinner, spin_until
+from tests.waiting import Spinner, spin_until, wait_until
 
 REFERENCE = Path(__file__).resolve().parents[1] / "bags" / "drop-3m05-as-tested"
 FS = 12500.0
@@ -533,12 +533,10 @@ def test_a_graph_says_at_once_that_a_node_refused_its_parameters(tmp_path, ros_d
     try:
         graph.start("simulator", "sim_nodes", "simulator",
                     {"scenario": "drop-3m05", "overrides": ["record.duration_s=60.0"]})
-        started = time.monotonic()
+        assert wait_until(lambda: graph.procs["simulator"].poll() is not None, 60)
         with pytest.raises(RuntimeError, match=r"^simulator exited with code [1-9]\d*: error: "
                                                r"record\.pretrigger_s \+ record\.duration_s: "
                                                r"at most 60 s, got 60\.05$"):
-            while time.monotonic() < started + 60:
-                graph.check()
-                time.sleep(0.05)
+            graph.check()
     finally:
         graph.stop()
