@@ -23,6 +23,11 @@ from msgs_py.cdr import decode_blocks, encode_sample_block, encode_sample_frame
 from msgs_py.ros.runtime import stream_qos
 from msgs_py.topics import check_transport
 
+# a consumer whose input stays short of END this long after its last block gives the missing
+# samples up as lost and says so (the filter's final "raw samples of ..." status): a reliable
+# repair comes well within it, a best-effort sample that late never comes
+INPUT_GIVE_UP_S = 1.0
+
 
 def stream_topics(stage: str, namespace: str, channels: Iterable[str], transport: str) -> list[str]:
     """The topics a stage's channels travel on in ``transport``."""

@@ -28,7 +28,7 @@ from msgs_py.ros.params import (
     reliability_param,
 )
 from msgs_py.ros.runtime import LATCHED_QOS, GapReporter, run_node
-from msgs_py.ros.streams import StreamPublisher, subscribe_stream
+from msgs_py.ros.streams import INPUT_GIVE_UP_S, StreamPublisher, subscribe_stream
 from rig_nodes.core.cfc import LIVE_CFC, CfcInputError, StreamingCfcFilter, warm_up
 
 
@@ -254,8 +254,6 @@ class CfcFilterNode(RigNode):
         self.progress.end(msg.sample_index)
         self._flush_complete(msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec)
 
-    INPUT_GIVE_UP_S = 1.0
-
     def _check_end(self) -> None:
         """Once END is known: report the test's raw input as complete, or, when it stays
         short of END for INPUT_GIVE_UP_S, the samples it lost (also those missing at the end).
@@ -266,7 +264,7 @@ class CfcFilterNode(RigNode):
         quiet = time.monotonic() - self._last_block_at
         if p.end_index is None and quiet <= self.final_timeout:
             return
-        if p.ended or quiet > self.INPUT_GIVE_UP_S:
+        if p.ended or quiet > INPUT_GIVE_UP_S:
             self._finish_test()
 
     def _finish_test(self) -> None:

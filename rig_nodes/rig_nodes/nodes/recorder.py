@@ -56,6 +56,7 @@ from msgs_py.ros.runtime import (
     run_node,
     stream_qos,
 )
+from msgs_py.ros.streams import INPUT_GIVE_UP_S
 from msgs_py.runs import RunGate
 
 
@@ -102,9 +103,11 @@ class RecorderNode(RigNode):
         self.channels = [c for c in g("channels") if c]
         stages = [s for s in g("expect_stages") if s]
         qos = stream_qos(g("reliability"))
-        # a best-effort stream repairs nothing: what has not come after a second never will
+        # a best-effort stream repairs nothing: what has not come after a second never will;
+        # but the consumers give their input up after as long, and the bag is to keep what they
+        # say they lost (the filter's final status), so it waits a second more than they do
         self.give_up_s = (self.final_timeout if g("reliability") == "reliable"
-                          else min(1.0, self.final_timeout))
+                          else min(INPUT_GIVE_UP_S + 1.0, self.final_timeout))
         # (namespace, stage) -> the progress of its streams, in either transport, to know when
         # a test is whole; the expected stages must deliver every recorded channel
         self.progress: dict[tuple[str, str], StreamProgress] = {}
