@@ -33,6 +33,17 @@ def test_a_refused_design_is_an_outcome_not_an_exception():
         outcome.criterion("dri")
 
 
+def test_a_diverged_design_is_an_outcome_and_the_batch_stands():
+    # a lumbar spring far too stiff for the explicit step (ω h far above 2) diverges in the
+    # settling; its neighbour in the same batch is measured as if alone
+    ev = Evaluator("drop-3m05", SHORT, keep=())
+    point = {"elements.lumbar.stiffness_npm": 2.5e6}
+    stiff, sound = evaluate_batch(ev, [{"elements.lumbar.stiffness_npm": 1e13}, point])
+    assert stiff.error.startswith("the solution diverged in the settling")
+    assert "record.substeps" in stiff.error
+    assert sound.error is None and sound.criteria == ev(point).criteria
+
+
 def test_outcome_matches_what_simulate_reports(tmp_path):
     import json
 

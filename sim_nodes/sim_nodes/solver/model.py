@@ -933,6 +933,26 @@ class RawResult:
                 f"record.settle_s = {self.settling_s:g} s: the record starts from a pose that "
                 f"is not static (raise record.settle_s)")
 
+    @property
+    def divergence(self) -> str:
+        """Where the run stopped being a solution (empty where every sensor and energy term
+        is finite): an explicit step too long for a stiffness grows without bound within a few
+        steps, so the first sample that is not finite says where, not which element."""
+        finite = np.isfinite(self.sensors).all(axis=1) & np.isfinite(self.energy).all(axis=1)
+        if finite.all():
+            return ""
+        k = int(np.argmin(finite))
+        step_us, substeps = self.model.step_s * 1e6, self.model.substeps
+        if k == 0 and self.settling[0] > 0:
+            factor = self.model.variants[self.variant].start[4]
+            where = (f"in the settling under the belts' pretension: a stiffness too high for its "
+                     f"step of {factor * step_us:.3g} µs ({factor:g} x the integration step, "
+                     f"record.substeps {substeps})")
+        else:
+            where = (f"at t = {1e3 * (self.t0 + k / self.fs):.2f} ms: a stiffness too high for the "
+                     f"integration step of {step_us:.3g} µs (record.substeps {substeps})")
+        return f"the solution diverged {where}; raise record.substeps or lower it"
+
     def body(self, name: str) -> int:
         """z DOF of body ``name``."""
         topo = self.model.topology

@@ -12,6 +12,7 @@ import numpy as np
 
 from msgs_py.catalogue import CATALOGUE
 from msgs_py.channelset import ChannelSet
+from msgs_py.errors import InputError
 from sim_nodes.solver.daq import acquire, sensor_models
 from sim_nodes.solver.energy import EnergyHistory, energy_history
 from sim_nodes.solver.model import RawResult, assemble_variants, run_model
@@ -62,13 +63,20 @@ def _result(scenario: Scenario, raw: RawResult, seed: int | None) -> SimResult:
     return SimResult(channels, events, energy_history(raw), speed, raw)
 
 
+class SolverDivergedError(InputError):
+    """A scenario whose run is not a solution (:attr:`RawResult.divergence`)."""
+
+
 def simulate(scenario: Scenario, seed: int | None = None, substeps: int | None = None,
              full: bool = True) -> SimResult:
     """Simulate a scenario.  ``seed`` (default: ``daq.seed``) drives the DAQ noise only.
 
-    Same scenario and seed give bit-identical channels.
+    Same scenario and seed give bit-identical channels.  Raises :class:`SolverDivergedError`
+    where the run diverged.
     """
     raw = run_model(assemble_variants([scenario], substeps), full)[0]
+    if raw.divergence:
+        raise SolverDivergedError(f"{scenario.name}: {raw.divergence}")
     return _result(scenario, raw, seed)
 
 
@@ -76,7 +84,8 @@ def simulate_batch(scenarios: Sequence[Scenario], seeds: Sequence[int | None] | 
                    full: bool = False) -> list[SimResult]:
     """Simulate variants of one rig together (one compiled call, parallel over variants).
 
-    Each variant gives the same samples as its :func:`simulate` run."""
+    Each variant gives the same samples as its :func:`simulate` run; one that diverged is
+    returned as it ran (its ``raw.divergence`` says where), not raised: the others stand."""
     scenarios = list(scenarios)
     seeds = list(seeds) if seeds is not None else [None] * len(scenarios)
     raws = run_model(assemble_variants(scenarios), full)

@@ -54,6 +54,9 @@ def run(args: argparse.Namespace) -> int:
     if args.repeats:
         repeats = draw_repeats(scenario, args.repeats, args.seed)
         results = simulate_batch(repeats, seeds=[args.seed + k for k in range(len(repeats))])
+        for k, r in enumerate(results, start=1):
+            if r.raw.divergence:
+                raise InputError(f"{scenario.name}, repeat {k}: {r.raw.divergence}")
     else:
         results = [simulate(scenario, seed=args.seed)]
     wall = time.perf_counter() - t_wall

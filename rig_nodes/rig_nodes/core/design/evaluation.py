@@ -180,9 +180,9 @@ def run_points(scenario: str, points: Sequence[tuple[str, ...]],
     The first
     ``n_fixed`` overrides are shared by a whole design loop: their scenario is loaded once per
     process. Points whose rigs differ in topology (the solver's ``topology_key``, e.g. another
-    cushion form) go to separate batches; a point the scenario refuses is an outcome with its
-    error. ``measure`` (see :class:`Evaluator`) is applied to each run, which then keeps its
-    full state."""
+    cushion form) go to separate batches; a point the scenario refuses, or whose run diverged,
+    is an outcome with its error. ``measure`` (see :class:`Evaluator`) is applied to each run,
+    which then keeps its full state."""
     from sim_nodes.solver import ScenarioError, simulate_batch, topology_key
 
     out: list[Outcome | None] = [None] * len(points)
@@ -199,6 +199,9 @@ def run_points(scenario: str, points: Sequence[tuple[str, ...]],
         results = simulate_batch([m for _, m in members], [seed] * len(members),
                                  full=measure is not None)
         for (i, _), result in zip(members, results, strict=True):
+            if result.raw.divergence:  # an outcome with its error, as a refused point
+                out[i] = Outcome(tuple(points[i]), error=result.raw.divergence)
+                continue
             out[i] = _measure(tuple(points[i]), result.channels, keep, criteria)
             if measure is not None:
                 out[i] = replace(out[i], figures=measure(result))
