@@ -16,16 +16,19 @@ from sim_nodes.solver import load_scenario, simulate, simulate_batch
 from sim_nodes.solver.model import PARALLEL_FROM, integrate
 
 BATCH_VARIANTS = 1000
+VARIED = ("elements.seat_ea.plateau_n", "elements.lumbar.stiffness_npm")
 
 
 def variants(n: int) -> list:
-    """``n`` drop-3m05 variants: seat EA plateau and lumbar stiffness spread by ±5 %."""
+    """``n`` drop-3m05 variants: seat EA plateau and lumbar stiffness spread by ±5 % about the
+    scenario's own (read from it: a copy of its numbers here had gone stale)."""
     base = load_scenario("drop-3m05")
+    plateau, lumbar_k = (base.get(p) for p in VARIED)
     rng = np.random.default_rng(0)
     out = []
     for a, b in rng.uniform(0.95, 1.05, size=(n, 2)).tolist():
-        out.append(base.with_overrides([f"elements.seat_ea.plateau_n={11000.0 * a!r}",
-                                        f"elements.lumbar.stiffness_npm={2.1693e6 * b!r}"]))
+        out.append(base.with_overrides([f"{VARIED[0]}={plateau * a!r}",
+                                        f"{VARIED[1]}={lumbar_k * b!r}"]))
     return out
 
 

@@ -2,8 +2,8 @@
 benchmarks themselves are too long for the suite): the hand-written CDR baseline
 (bench/handwritten_cdr.py) keeps the layout of the .msg files, writing the bytes the library
 writes and reading them back (a field added to SampleBlock and SampleFrame without it made
-bench_codec fail), and bench_load's record is one the simulator takes (a 60 s record past the
-limit made it hang)."""
+bench_codec fail), bench_load's record is one the simulator takes (a 60 s record past the
+limit made it hang) and bench_solver's batch varies the scenario's own numbers."""
 from __future__ import annotations
 
 import numpy as np
@@ -51,3 +51,15 @@ def test_bench_loads_record_is_the_longest_a_scenario_takes():
     assert scenario.get("record.pretrigger_s") + scenario.get("record.duration_s") == MAX_RECORD_S
     with pytest.raises(InputError, match="at most 60 s"):
         load_scenario("drop-3m05", [f"record.duration_s={longest + 0.01}"])
+
+
+def test_the_solver_batch_spreads_about_the_scenarios_own_numbers():
+    # its variants are drop-3m05 with two parameters within ±5 % of the scenario's values (a
+    # copied lumbar stiffness had gone stale: every variant 25-39 % stiffer than the scenario)
+    from bench import bench_solver
+
+    base = load_scenario("drop-3m05")
+    variants = bench_solver.variants(200)
+    for path in bench_solver.VARIED:
+        ratios = np.array([v.get(path) for v in variants]) / base.get(path)
+        assert 0.95 <= ratios.min() < 0.96 and 1.04 < ratios.max() <= 1.05, path
