@@ -23,13 +23,11 @@ def variants(n: int) -> list:
     """``n`` drop-3m05 variants: seat EA plateau and lumbar stiffness spread by ±5 % about the
     scenario's own (read from it: a copy of its numbers here had gone stale)."""
     base = load_scenario("drop-3m05")
-    plateau, lumbar_k = (base.get(p) for p in VARIED)
+    own = [base.get(path) for path in VARIED]
     rng = np.random.default_rng(0)
-    out = []
-    for a, b in rng.uniform(0.95, 1.05, size=(n, 2)).tolist():
-        out.append(base.with_overrides([f"{VARIED[0]}={plateau * a!r}",
-                                        f"{VARIED[1]}={lumbar_k * b!r}"]))
-    return out
+    return [base.with_overrides([f"{path}={value * f!r}"
+                                 for path, value, f in zip(VARIED, own, factors, strict=True)])
+            for factors in rng.uniform(0.95, 1.05, size=(n, len(VARIED))).tolist()]
 
 
 def run(repeats: int = 21, batch_repeats: int = 3) -> dict[str, float]:

@@ -27,6 +27,7 @@ of the same compiled code, so a variant gives the same samples in a batch as alo
 """
 from __future__ import annotations
 
+import functools
 import math
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
@@ -933,11 +934,12 @@ class RawResult:
                 f"record.settle_s = {self.settling_s:g} s: the record starts from a pose that "
                 f"is not static (raise record.settle_s)")
 
-    @property
+    @functools.cached_property
     def divergence(self) -> str:
         """Where the run stopped being a solution (empty where every sensor and energy term
         is finite): an explicit step too long for a stiffness grows without bound within a few
-        steps, so the first sample that is not finite says where, not which element."""
+        steps, so the first sample that is not finite says where, not which element.  Scanned
+        once per run, whichever caller asks first."""
         finite = np.isfinite(self.sensors).all(axis=1) & np.isfinite(self.energy).all(axis=1)
         if finite.all():
             return ""
