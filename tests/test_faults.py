@@ -180,20 +180,26 @@ def test_a_killed_filter_makes_the_final_report_incomplete_not_a_pass(tmp_path, 
 
 def test_a_restarted_filter_resumes_and_the_report_says_the_gap_was_repaired(
         tmp_path, ros_domain, rclpy_context):
-    graph = Graph(log_dir=tmp_path / "logs", domain_id=ros_domain)
+    # over UDP alone: on shared memory the restarted filter now and then heard nothing at all
+    # (not the latched events, not the history; 1 run in 8 with a core busy), the Fast DDS defect
+    # of a port reopened after a SIGKILL (graph.UDP_ONLY_ENV); the repair is what is tested here
+    graph = Graph(log_dir=tmp_path / "logs", domain_id=ros_domain, udp_only=True)
     bag = tmp_path / "run" / "bag"
     probe = Probe(rclpy_context)
     try:
         twin = _start_twin(graph, bag, 4.0, evaluator={"final_timeout": 30.0})
         _kill_filter_when_streaming(graph, probe, rclpy_context, at_index=0)
         # the same filter restarted: of the same run
-        graph.start("cfc_filter", "rig_nodes", "cfc_filter", twin["cfc_filter"])
+        restarted = graph.start("cfc_filter", "rig_nodes", "cfc_filter", twin["cfc_filter"])
         assert probe.spin(rclpy_context, lambda: probe.final() is not None, 60), \
             f"no final report; evaluator: {graph.last_log_line('evaluator')}"
+        shared_memory = [line for line in Path(f"/proc/{restarted.pid}/maps").read_text().splitlines()
+                         if "/dev/shm/fastrtps" in line]
         graph.wait(["recorder", "evaluator"], time.monotonic() + 30)
     finally:
         graph.stop()
         probe.node.destroy_node()
+    assert not shared_memory  # the restarted filter took the stream over UDP
     done = completeness_of(probe.final())
     assert done.complete and done.verdict in ("pass", "fail") and not any(done.lost.values())
     assert done.duplicate_samples > 0  # the restarted filter sent the test again from its start

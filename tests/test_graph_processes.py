@@ -7,6 +7,7 @@ import os
 import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -100,3 +101,21 @@ def test_recorder_finalises_bag_on_signal(tmp_path, ros_domain, sig):
     assert "end" in contents.events
     assert contents.raw is not None and contents.gaps == []
     assert not any(p.name.startswith(".bag.") for p in tmp_path.iterdir())
+
+
+def test_a_restarted_node_keeps_its_predecessors_log(tmp_path, ros_domain):
+    """A node started again in one graph appends to its log (how the first one ended stays),
+    and its failure is reported with its own last line, not its predecessor's."""
+    graph = Graph(log_dir=tmp_path / "logs", domain_id=ros_domain)
+    try:
+        for cfc in (7, 9):  # not a CFC class: each exits at once with a one-line error
+            graph.start("cfc_filter", "rig_nodes", "cfc_filter", {"cfc": cfc})
+            with pytest.raises(RuntimeError) as failure:
+                graph.wait(["cfc_filter"], time.monotonic() + 60)
+            assert f"parameter cfc: {cfc} is not one of" in str(failure.value)
+    finally:
+        graph.stop()
+    log = (tmp_path / "logs" / "cfc_filter.log").read_text()
+    first, marker, second = log.partition("--- cfc_filter restarted ---\n")
+    assert marker and "cfc: 7 is not" in first and "cfc: 9 is not" in second
+    assert "cfc: 9" not in first

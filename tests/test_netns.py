@@ -317,3 +317,8 @@ def test_crossing_hosts_is_an_explicit_option_with_checked_peers(rigtwin, tmp_pa
     assert cross["ROS_STATIC_PEERS"] == "10.77.0.2"
     assert cross["FASTRTPS_DEFAULT_PROFILES_FILE"] == "/lab/our-dds.xml"
     assert local["ROS_DOMAIN_ID"] == cross["ROS_DOMAIN_ID"] == str(ros_domain)
+    udp = Graph(Path("logs"), udp_only=True).env()  # no shared memory: the subnet range
+    assert udp["FASTDDS_BUILTIN_TRANSPORTS"] == "UDPv4" and "ROS_STATIC_PEERS" not in udp
+    assert udp["ROS_AUTOMATIC_DISCOVERY_RANGE"] == "SUBNET"
+    with pytest.raises(ValueError, match="udp_only is for one host"):
+        Graph(Path("logs"), peers=["10.77.0.2"], udp_only=True)

@@ -183,12 +183,28 @@ def cross_host_env(peers: Sequence[str]) -> dict[str, str]:
     return {"ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST", "ROS_STATIC_PEERS": ";".join(peers)}
 
 
+# A participant SIGKILLed leaves its shared-memory port behind; the next one of the same
+# participant id finds it unhealthy, removes it and creates a new one, while the writers that
+# had the old one mapped go on writing into it (Fast DDS 2.14's SharedMemGlobal::open_port; the
+# defect eProsima/Fast-DDS#4728 proposed to mend; #5053 and #5469 report it). UDP ports are the
+# kernel's: a new socket gets what is sent to the port. rmw_fastrtps adds shared memory to every
+# participant of the LOCALHOST range, so only the subnet range drops it.
+UDP_ONLY_ENV = {"ROS_AUTOMATIC_DISCOVERY_RANGE": "SUBNET", "FASTDDS_BUILTIN_TRANSPORTS": "UDPv4"}
+
+
+def _restart_marker(name: str) -> str:
+    return f"--- {name} restarted ---\n"
+
+
 @dataclass
 class Graph:
     """Processes of one run, all on one ROS domain with discovery kept on the local host, or,
     given cross-host ``peers`` (cross_host_env), discovering those peers by unicast too.
     ``netns``: a network namespace to start the processes in (``ip netns exec``; tests that stand
-    two hosts up on one machine).
+    two hosts up on one machine). ``udp_only``: Fast DDS's UDPv4 transport alone, discovery on
+    the subnet (rmw_fastrtps gives every LOCALHOST participant shared memory too, and Fast DDS
+    2.14's shared memory can leave a node restarted right after a SIGKILL deaf to the nodes that
+    wrote to its predecessor: :data:`UDP_ONLY_ENV`).
 
     The domain: ``domain_id`` if given; else the ROS_DOMAIN_ID the user set; else a coordinated
     one (coordinated_domain_id), held until ``stop()``."""
@@ -198,6 +214,7 @@ class Graph:
     procs: dict[str, subprocess.Popen] = field(default_factory=dict)
     peers: Sequence[str] | None = None
     netns: str | None = None
+    udp_only: bool = False
     _reservation: contextlib.ExitStack = field(default_factory=contextlib.ExitStack, init=False,
                                                repr=False)
     _discovery: dict[str, str] = field(default_factory=dict, init=False, repr=False)
@@ -207,7 +224,11 @@ class Graph:
             self.domain_id = user_domain_id()
         if self.domain_id is None:
             self.domain_id = self._reservation.enter_context(coordinated_domain_id())
+        if self.udp_only and self.peers is not None:
+            raise ValueError("a graph across hosts takes rmw_fastrtps's localhost transports; "
+                             "udp_only is for one host")
         self._discovery = (cross_host_env(self.peers) if self.peers is not None
+                           else UDP_ONLY_ENV if self.udp_only
                            else {"ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"})
 
     def env(self) -> dict[str, str]:
@@ -223,7 +244,13 @@ class Graph:
         self.log_dir.mkdir(parents=True, exist_ok=True)
         params_file = self.log_dir / f"{name}.params.yaml"
         params_file.write_text(yaml.safe_dump({"/**": {"ros__parameters": params}}))
-        with open(self.log_dir / f"{name}.log", "wb") as log:  # the child keeps its own handle
+        # a node restarted in this graph appends to its predecessor's log, which holds how that
+        # one ended
+        restarted = name in self.procs
+        with open(self.log_dir / f"{name}.log", "ab" if restarted else "wb") as log:
+            if restarted:
+                log.write(_restart_marker(name).encode())
+                log.flush()  # before the child's own handle writes
             wrap = ["ip", "netns", "exec", self.netns] if self.netns else []
             proc = subprocess.Popen([*wrap, str(executable(package, exe)), "--ros-args", "--params-file",
                                      str(params_file)], env=self.env(), stdout=log,
@@ -261,7 +288,9 @@ class Graph:
         return RuntimeError(f"{name} exited with code {code}: {self.last_log_line(name)}")
 
     def last_log_line(self, name: str) -> str:
-        lines = (self.log_dir / f"{name}.log").read_text(errors="replace").strip().splitlines()
+        """The last line the current process of ``name`` wrote (not a predecessor's)."""
+        text = (self.log_dir / f"{name}.log").read_text(errors="replace")
+        lines = text.rpartition(_restart_marker(name))[2].strip().splitlines()
         return lines[-1] if lines else "(no output)"
 
     def stop(self, grace_s: float = 5.0) -> None:
