@@ -140,7 +140,7 @@ joints:
     friction_nm: {value: 21.0, tag: assumed, reason: "1 g setting: 11.35 kg at 0.19 m"}
 floor_z_m: {value: -0.393, tag: published, source: "Hybrid III 50th seated dimensions: knee pivot height 493 mm above the heel point", checked: false}
 penalty:
-  stiffness_npm: {value: 2.0e+7, tag: assumed, reason: "penalty on a hinge's separation: 0.1 mm at 2 kN, stiff next to every physical path (MUSIAC: every constrained DOF has a stiffness)"}
+  stiffness_npm: {value: 2.0e+7, tag: assumed, reason: "penalty on a hinge's separation: 0.1 mm at 2 kN (MUSIAC: every constrained DOF has a stiffness); NOT stiff next to the spine's axial path: in series it sets the torso's bounce on the pelvis, and drop-3m05-articulated's lumbar peak falls 9 % with every hinge's penalty x2, to 7.8 kN only past x64 (scripts/articulated_sensitivity.py); it stands for the lumbar column's axial stiffness, not published in the sources used"}
   damping_nspm: {value: 2.0e+3, tag: assumed, reason: "~5 % of critical on the lightest segment pair at that stiffness"}
 helmet:
   mass_kg: {value: 1.36, tag: published, source: "HGU-55/P flight helmet ~3 lb (AFRL VDT study configuration; helmet datasheet)", checked: false}

@@ -249,7 +249,7 @@ joints:
     to: head
     from_point_m: [0.005, 0.055]  # assumed: occipital condyle pin, 184 mm below the head top
     to_point_m: [-0.017, -0.035]  # assumed: occipital condyle pin, 184 mm below the head top
-    stiffness_npm: 20000000.0  # assumed: penalty on a hinge's separation: 0.1 mm at 2 kN, stiff next to every physical path (MUSIAC: every constrained DOF has a stiffness)
+    stiffness_npm: 20000000.0  # assumed: penalty on a hinge's separation: 0.1 mm at 2 kN (MUSIAC: every constrained DOF has a stiffness); NOT stiff next to the spine's axial path: in series it sets the torso's bounce on the pelvis, and drop-3m05-articulated's lumbar peak falls 9 % with every hinge's penalty x2, to 7.8 kN only past x64 (scripts/articulated_sensitivity.py); it stands for the lumbar column's axial stiffness, not published in the sources used
     damping_nspm: 2000.0  # assumed: ~5 % of critical on the lightest segment pair at that stiffness
     family: atd
     rotation:
@@ -265,7 +265,7 @@ joints:
     to: neck
     from_point_m: [-0.025, 0.15]  # assumed: neck bracket on the thoracic spine, 77 mm above the shoulder pivot
     to_point_m: [-0.005, -0.055]  # assumed: neck bracket on the thoracic spine, 77 mm above the shoulder pivot
-    stiffness_npm: 20000000.0  # assumed: penalty on a hinge's separation: 0.1 mm at 2 kN, stiff next to every physical path (MUSIAC: every constrained DOF has a stiffness)
+    stiffness_npm: 20000000.0  # assumed: penalty on a hinge's separation: 0.1 mm at 2 kN (MUSIAC: every constrained DOF has a stiffness); NOT stiff next to the spine's axial path: in series it sets the torso's bounce on the pelvis, and drop-3m05-articulated's lumbar peak falls 9 % with every hinge's penalty x2, to 7.8 kN only past x64 (scripts/articulated_sensitivity.py); it stands for the lumbar column's axial stiffness, not published in the sources used
     damping_nspm: 2000.0  # assumed: ~5 % of critical on the lightest segment pair at that stiffness
     family: atd
     rotation:
@@ -281,7 +281,7 @@ joints:
     to: upper_torso
     from_point_m: [-0.01, 0.03]  # assumed: lumbar-thorax adaptor at the base of the rib cage
     to_point_m: [-0.015, -0.14]  # assumed: lumbar-thorax adaptor at the base of the rib cage
-    stiffness_npm: 20000000.0  # assumed: penalty on a hinge's separation: 0.1 mm at 2 kN, stiff next to every physical path (MUSIAC: every constrained DOF has a stiffness)
+    stiffness_npm: 20000000.0  # assumed: penalty on a hinge's separation: 0.1 mm at 2 kN (MUSIAC: every constrained DOF has a stiffness); NOT stiff next to the spine's axial path: in series it sets the torso's bounce on the pelvis, and drop-3m05-articulated's lumbar peak falls 9 % with every hinge's penalty x2, to 7.8 kN only past x64 (scripts/articulated_sensitivity.py); it stands for the lumbar column's axial stiffness, not published in the sources used
     damping_nspm: 2000.0  # assumed: ~5 % of critical on the lightest segment pair at that stiffness
     family: atd
     rotation:
@@ -297,7 +297,7 @@ joints:
     to: lower_torso
     from_point_m: [0.0, 0.045]  # assumed: upper end plate of the lumbar column
     to_point_m: [-0.01, -0.03]  # assumed: upper end plate of the lumbar column
-    stiffness_npm: 20000000.0  # assumed: penalty on a hinge's separation: 0.1 mm at 2 kN, stiff next to every physical path (MUSIAC: every constrained DOF has a stiffness)
+    stiffness_npm: 20000000.0  # assumed: penalty on a hinge's separation: 0.1 mm at 2 kN (MUSIAC: every constrained DOF has a stiffness); NOT stiff next to the spine's axial path: in series it sets the torso's bounce on the pelvis, and drop-3m05-articulated's lumbar peak falls 9 % with every hinge's penalty x2, to 7.8 kN only past x64 (scripts/articulated_sensitivity.py); it stands for the lumbar column's axial stiffness, not published in the sources used
     damping_nspm: 2000.0  # assumed: ~5 % of critical on the lightest segment pair at that stiffness
     family: atd
     rotation:
@@ -313,7 +313,7 @@ joints:
     to: lumbar_spine
     from_point_m: [-0.013104641, 0.034945708]  # assumed: lumbar load cell on top of the pelvis casting, 64 mm above the H-point
     to_point_m: [0.0, -0.045]  # assumed: lumbar load cell on top of the pelvis casting, 64 mm above the H-point
-    stiffness_npm: 20000000.0  # assumed: penalty on a hinge's separation: 0.1 mm at 2 kN, stiff next to every physical path (MUSIAC: every constrained DOF has a stiffness)
+    stiffness_npm: 20000000.0  # assumed: penalty on a hinge's separation: 0.1 mm at 2 kN (MUSIAC: every constrained DOF has a stiffness); NOT stiff next to the spine's axial path: in series it sets the torso's bounce on the pelvis, and drop-3m05-articulated's lumbar peak falls 9 % with every hinge's penalty x2, to 7.8 kN only past x64 (scripts/articulated_sensitivity.py); it stands for the lumbar column's axial stiffness, not published in the sources used
     damping_nspm: 2000.0  # assumed: ~5 % of critical on the lightest segment pair at that stiffness
     family: atd
     rotation:
@@ -329,7 +329,7 @@ joints:
     to: upper_arms
     from_point_m: [-0.026, 0.073]  # published: Hybrid III 50th seated dimensions: shoulder pivot 513 mm above the seat, 89 mm ahead of the back line (49 CFR 572 subpart E external dimensions)
     to_point_m: [0.0, 0.12]  # published: Hybrid III 50th seated dimensions: shoulder pivot 513 mm above the seat, 89 mm ahead of the back line (49 CFR 572 subpart E external dimensions)
-    stiffness_npm: 20000000.0  # assumed: penalty on a hinge's separation: 0.1 mm at 2 kN, stiff next to every physical path (MUSIAC: every constrained DOF has a stiffness)
+    stiffness_npm: 20000000.0  # assumed: penalty on a hinge's separation: 0.1 mm at 2 kN (MUSIAC: every constrained DOF has a stiffness); NOT stiff next to the spine's axial path: in series it sets the torso's bounce on the pelvis, and drop-3m05-articulated's lumbar peak falls 9 % with every hinge's penalty x2, to 7.8 kN only past x64 (scripts/articulated_sensitivity.py); it stands for the lumbar column's axial stiffness, not published in the sources used
     damping_nspm: 2000.0  # assumed: ~5 % of critical on the lightest segment pair at that stiffness
     family: atd
     rotation:
@@ -345,7 +345,7 @@ joints:
     to: forearms
     from_point_m: [0.0, -0.158]  # assumed: elbow pivot 34 mm above the 201 mm elbow rest height (Hybrid III seated dimension)
     to_point_m: [-0.172, 0.0]  # assumed: elbow pivot 34 mm above the 201 mm elbow rest height (Hybrid III seated dimension)
-    stiffness_npm: 20000000.0  # assumed: penalty on a hinge's separation: 0.1 mm at 2 kN, stiff next to every physical path (MUSIAC: every constrained DOF has a stiffness)
+    stiffness_npm: 20000000.0  # assumed: penalty on a hinge's separation: 0.1 mm at 2 kN (MUSIAC: every constrained DOF has a stiffness); NOT stiff next to the spine's axial path: in series it sets the torso's bounce on the pelvis, and drop-3m05-articulated's lumbar peak falls 9 % with every hinge's penalty x2, to 7.8 kN only past x64 (scripts/articulated_sensitivity.py); it stands for the lumbar column's axial stiffness, not published in the sources used
     damping_nspm: 2000.0  # assumed: ~5 % of critical on the lightest segment pair at that stiffness
     family: atd
     rotation:
@@ -361,7 +361,7 @@ joints:
     to: thighs
     from_point_m: [0.024895359, -0.029054292]  # published: Hybrid III 50th seated dimensions: H-point 86 mm above the seat, 138 mm ahead of the back line
     to_point_m: [-0.192, -0.007]  # published: Hybrid III 50th seated dimensions: H-point 86 mm above the seat, 138 mm ahead of the back line
-    stiffness_npm: 20000000.0  # assumed: penalty on a hinge's separation: 0.1 mm at 2 kN, stiff next to every physical path (MUSIAC: every constrained DOF has a stiffness)
+    stiffness_npm: 20000000.0  # assumed: penalty on a hinge's separation: 0.1 mm at 2 kN (MUSIAC: every constrained DOF has a stiffness); NOT stiff next to the spine's axial path: in series it sets the torso's bounce on the pelvis, and drop-3m05-articulated's lumbar peak falls 9 % with every hinge's penalty x2, to 7.8 kN only past x64 (scripts/articulated_sensitivity.py); it stands for the lumbar column's axial stiffness, not published in the sources used
     damping_nspm: 2000.0  # assumed: ~5 % of critical on the lightest segment pair at that stiffness
     family: atd
     rotation:
@@ -377,7 +377,7 @@ joints:
     to: lower_legs
     from_point_m: [0.225, 0.007]  # assumed: knee pivot 37 mm behind the 592 mm buttock-knee length, 493 mm above the floor
     to_point_m: [-0.015, 0.24]  # assumed: knee pivot 37 mm behind the 592 mm buttock-knee length, 493 mm above the floor
-    stiffness_npm: 20000000.0  # assumed: penalty on a hinge's separation: 0.1 mm at 2 kN, stiff next to every physical path (MUSIAC: every constrained DOF has a stiffness)
+    stiffness_npm: 20000000.0  # assumed: penalty on a hinge's separation: 0.1 mm at 2 kN (MUSIAC: every constrained DOF has a stiffness); NOT stiff next to the spine's axial path: in series it sets the torso's bounce on the pelvis, and drop-3m05-articulated's lumbar peak falls 9 % with every hinge's penalty x2, to 7.8 kN only past x64 (scripts/articulated_sensitivity.py); it stands for the lumbar column's axial stiffness, not published in the sources used
     damping_nspm: 2000.0  # assumed: ~5 % of critical on the lightest segment pair at that stiffness
     family: atd
     rotation:

@@ -1,0 +1,87 @@
+"""How the articulated drop's figures move with the values that are not calibrated.
+
+    python scripts/articulated_sensitivity.py [scenario]
+
+Two tables, each row one run of ``simulate`` and ``drop_figures`` on its CFC 180 channels (the
+lumbar peak, its number of major peaks, the dynamic factor, the seat stroke, the front residual,
+the pelvis's rebound):
+
+1. one value at a time at half and twice its shipped value: the cushion law's shape, the buttock
+   flesh, the seat pan, the penalty of single hinges. A sensitivity, not a search: nothing here
+   is fitted, and no shipped value changes.
+2. the hinges' penalty (the stiffness on each hinge's separation, MUSIAC's non-ideal
+   constraint) scaled together, its damping by the square root (the same fraction of critical),
+   from 0.5 to 128 times the shipped value, each at the fewest record substeps (2, 4 or 8) that
+   stay stable: whether the figures have converged with the penalty, as they must with the step.
+"""
+from __future__ import annotations
+
+import math
+import sys
+
+from rig_nodes.core.cfc import filter_channelset
+from rig_nodes.core.drop_figures import drop_figures, energy_split, lumbar_share
+from sim_nodes.solver import load_scenario, simulate
+from sim_nodes.solver.simulate import SolverDivergedError
+
+ONE_AT_A_TIME = (
+    "contacts.cushion.exponential_a_n",
+    "contacts.cushion.exponential_b_per_m",
+    "contacts.cushion.friction",
+    "elements.buttock.stiffness_npm",
+    "elements.buttock.damping_nspm",
+    "bodies.flesh.mass_kg",
+    "elements.seat_pan.stiffness_npm",
+    "joints.lumbar.stiffness_npm",
+    "joints.lumbar_top.stiffness_npm",
+    "joints.hips.stiffness_npm",
+)
+PENALTY_FACTORS = (0.5, 1, 2, 4, 8, 16, 32, 64, 128)
+SUBSTEPS = (2, 4, 8)
+HEADER = f"{'':44s} {'lumbar N':>9s} {'peaks':>5s} {'DF':>6s} {'stroke mm':>9s} {'front mm':>8s} {'pelvis m/s':>10s}"
+
+
+def figures(name: str, overrides: list[str]) -> dict:
+    scenario = load_scenario(name, overrides)
+    result = simulate(scenario)
+    return drop_figures(filter_channelset(result.channels, 180), lumbar_share(scenario),
+                        energy_split(result.energy)).to_dict()
+
+
+def row(label: str, f: dict) -> str:
+    return (f"{label:44s} {f['lumbar_peak_n']:9.0f} {f['lumbar_peak_count']:5d} "
+            f"{f['dynamic_factor']:6.3f} {f['seat_stroke_max_m'] * 1e3:9.1f} "
+            f"{f['subfloor_residual_front_m'] * 1e3:8.1f} {f['pelvis_rebound_mps']:10.2f}")
+
+
+def main(argv: list[str]) -> int:
+    name = argv[0] if argv else "drop-3m05-articulated"
+    base = load_scenario(name)
+    print(f"{name}: one value at a time (x0.5, x2)")
+    print(HEADER)
+    print(row("as shipped", figures(name, [])))
+    for path in ONE_AT_A_TIME:
+        value = base.get(path)
+        for factor in (0.5, 2.0):
+            print(row(f"{path} x{factor:g}", figures(name, [f"{path}={value * factor!r}"])), flush=True)
+    hinges = [n for n, j in base.to_dict()["joints"].items() if j["type"] == "revolute"]
+    print(f"\nevery hinge's penalty ({', '.join(hinges)}) scaled together")
+    print(HEADER)
+    for factor in PENALTY_FACTORS:
+        overrides = [f"joints.{n}.{key}={base.get(f'joints.{n}.{key}') * scale!r}"
+                     for n in hinges
+                     for key, scale in (("stiffness_npm", factor), ("damping_nspm", math.sqrt(factor)))]
+        for substeps in SUBSTEPS:
+            try:
+                f = figures(name, [*overrides, f"record.substeps={substeps}"])
+            except SolverDivergedError:
+                continue
+            print(row(f"penalty x{factor:g} (substeps {substeps})", f), flush=True)
+            break
+        else:
+            print(f"penalty x{factor:g}: diverges at every substeps of {SUBSTEPS}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main(sys.argv[1:]))
