@@ -2,9 +2,11 @@
 
     python scripts/articulated_sensitivity.py [scenario]
 
-Two tables, each row one run of ``simulate`` and ``drop_figures`` on its CFC 180 channels (the
-lumbar peak, its number of major peaks, the dynamic factor, the seat stroke, the front residual,
-the pelvis's rebound):
+For a drop (default ``drop-3m05-articulated``) two tables, each row one run of ``simulate`` and
+``drop_figures`` on its CFC 180 channels (the lumbar peak, its number of major peaks, the
+dynamic factor, the seat stroke, the front residual, the pelvis's rebound); for any other
+articulated scenario (the VDT's, the certification sled's) the second table alone, with the
+lumbar peak at CFC 600 (the criteria's class) and the chest's at CFC 180:
 
 1. one value at a time at half and twice its shipped value: the cushion law's shape, the buttock
    flesh, the seat pan, the penalty of single hinges. A sensitivity, not a search: nothing here
@@ -54,9 +56,39 @@ def row(label: str, f: dict) -> str:
             f"{f['subfloor_residual_front_m'] * 1e3:8.1f} {f['pelvis_rebound_mps']:10.2f}")
 
 
+def peaks(name: str, overrides: list[str]) -> dict:
+    """The lumbar peak (CFC 600) and the chest's (CFC 180), as the criteria filter them."""
+    channels = simulate(load_scenario(name, overrides)).channels
+    return {"lumbar_n": filter_channelset(channels, 600).channels["lumbar_fz"].max(),
+            "chest_g": abs(filter_channelset(channels, 180).channels["chest_az"]).max() / 9.80665}
+
+
+def penalty_table(name: str, base, measure, header: str, show) -> None:
+    hinges = [n for n, j in base.to_dict()["joints"].items() if j["type"] == "revolute"]
+    print(f"\n{name}: every hinge's penalty ({', '.join(hinges)}) scaled together")
+    print(header)
+    for factor in PENALTY_FACTORS:
+        overrides = [f"joints.{n}.{key}={base.get(f'joints.{n}.{key}') * scale!r}"
+                     for n in hinges
+                     for key, scale in (("stiffness_npm", factor), ("damping_nspm", math.sqrt(factor)))]
+        for substeps in SUBSTEPS:
+            try:
+                f = measure(name, [*overrides, f"record.substeps={substeps}"])
+            except SolverDivergedError:
+                continue
+            print(show(f"penalty x{factor:g} (substeps {substeps})", f), flush=True)
+            break
+        else:
+            print(f"penalty x{factor:g}: diverges at every substeps of {SUBSTEPS}")
+
+
 def main(argv: list[str]) -> int:
     name = argv[0] if argv else "drop-3m05-articulated"
     base = load_scenario(name)
+    if base.get("family") != "drop":
+        penalty_table(name, base, peaks, f"{'':44s} {'lumbar N':>9s} {'chest g':>8s}",
+                      lambda label, f: f"{label:44s} {f['lumbar_n']:9.0f} {f['chest_g']:8.2f}")
+        return 0
     print(f"{name}: one value at a time (x0.5, x2)")
     print(HEADER)
     print(row("as shipped", figures(name, [])))
@@ -64,22 +96,7 @@ def main(argv: list[str]) -> int:
         value = base.get(path)
         for factor in (0.5, 2.0):
             print(row(f"{path} x{factor:g}", figures(name, [f"{path}={value * factor!r}"])), flush=True)
-    hinges = [n for n, j in base.to_dict()["joints"].items() if j["type"] == "revolute"]
-    print(f"\nevery hinge's penalty ({', '.join(hinges)}) scaled together")
-    print(HEADER)
-    for factor in PENALTY_FACTORS:
-        overrides = [f"joints.{n}.{key}={base.get(f'joints.{n}.{key}') * scale!r}"
-                     for n in hinges
-                     for key, scale in (("stiffness_npm", factor), ("damping_nspm", math.sqrt(factor)))]
-        for substeps in SUBSTEPS:
-            try:
-                f = figures(name, [*overrides, f"record.substeps={substeps}"])
-            except SolverDivergedError:
-                continue
-            print(row(f"penalty x{factor:g} (substeps {substeps})", f), flush=True)
-            break
-        else:
-            print(f"penalty x{factor:g}: diverges at every substeps of {SUBSTEPS}")
+    penalty_table(name, base, figures, HEADER, row)
     return 0
 
 

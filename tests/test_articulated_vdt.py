@@ -134,3 +134,23 @@ def test_the_peaks_are_finite_grow_with_the_pulse_and_the_soft_cushion_amplifies
         # the 1-inch cushion puts the occupant's mode near the pulse's and ends on its solid
         # stop: both peaks rise over the rigid seat's (the ratio itself is the model's result)
         assert peaks[False, g][0] > peaks[True, g][0] and peaks[False, g][1] > peaks[True, g][1]
+
+
+def test_an_unstable_run_that_stays_finite_is_refused():
+    """Every hinge's penalty x64 at 4 substeps: a mode grows geometrically through the record yet
+    no sample overflows, so only the energy balance shows that it is no solution."""
+    from sim_nodes.solver.model import UNSTABLE_ENERGY_ERROR
+    from sim_nodes.solver.simulate import SolverDivergedError
+
+    base = load_scenario("vdt-10g-articulated")
+    hinges = [n for n, j in base.to_dict()["joints"].items() if j["type"] == "revolute"]
+    overrides = [f"joints.{n}.{key}={base.get(f'joints.{n}.{key}') * scale!r}" for n in hinges
+                 for key, scale in (("stiffness_npm", 64.0), ("damping_nspm", 8.0))]
+    stiff = load_scenario("vdt-10g-articulated", [*overrides, "record.substeps=4"])
+    raw = integrate(stiff)
+    assert np.isfinite(raw.sensors).all() and np.isfinite(raw.energy).all()
+    assert np.abs(energy_history(raw).energy_error).max() > 1e3 * UNSTABLE_ENERGY_ERROR
+    with pytest.raises(SolverDivergedError, match=r"diverged at t = -?\d+\.\d+ ms: .*substeps 4"):
+        simulate(stiff)
+    # the same penalty at 8 substeps is a solution
+    assert integrate(load_scenario("vdt-10g-articulated", [*overrides, "record.substeps=8"])).divergence == ""

@@ -50,6 +50,10 @@ SENSE_PLANAR_BODY, SENSE_JOINT, SENSE_CABLE, SENSE_CONTACT_STROKE, SENSE_CONTACT
 PLANAR_SENSOR = {"joint_force": SENSE_JOINT, "cable_force": SENSE_CABLE,
                  "contact_stroke": SENSE_CONTACT_STROKE, "contact_force": SENSE_CONTACT_FORCE}
 N_ENERGY = 6  # kinetic, leapfrog term Σ m h² a²/8, potential, stored, element work, base work
+# an energy balance off by this share of the energy at stake is no solution: an explicit step
+# too long for a stiffness can grow a mode geometrically and stay finite to the record's end
+# (the shipped rigs stay below 6e-4; a run at half the record substeps below 3e-3)
+UNSTABLE_ENERGY_ERROR = 0.1
 SETTLE_DAMPING_PER_S = 90.0  # velocity damping of the static settling under belt pretension (~2 x the slowest mode)
 SETTLE_SUBSTEPS = 4  # settling step = SETTLE_SUBSTEPS x the integration step (1-D rigs)
 # a planar rig settles at four times the integration step, on fictitious masses where its
@@ -937,12 +941,19 @@ class RawResult:
     @functools.cached_property
     def divergence(self) -> str:
         """Where the run stopped being a solution (empty where every sensor and energy term
-        is finite): an explicit step too long for a stiffness grows without bound within a few
-        steps, so the first sample that is not finite says where, not which element.  Scanned
-        once per run, whichever caller asks first."""
+        is finite and the energy balance holds to UNSTABLE_ENERGY_ERROR): an explicit step too
+        long for a stiffness grows without bound within a few steps, or, damped, grows a mode
+        that stays finite, so the first sample that is not finite, or whose energy balance
+        fails, says where, not which element.  Scanned once per run, whichever caller asks
+        first."""
+        from sim_nodes.solver.energy import energy_history  # it reads RawResult
+
         finite = np.isfinite(self.sensors).all(axis=1) & np.isfinite(self.energy).all(axis=1)
         if finite.all():
-            return ""
+            error = np.abs(energy_history(self).energy_error)
+            if error.max() <= UNSTABLE_ENERGY_ERROR:
+                return ""
+            finite = error <= UNSTABLE_ENERGY_ERROR
         k = int(np.argmin(finite))
         step_us, substeps = self.model.step_s * 1e6, self.model.substeps
         if k == 0 and self.settling[0] > 0:
