@@ -939,6 +939,14 @@ class RawResult:
                 f"is not static (raise record.settle_s)")
 
     @functools.cached_property
+    def energy_history(self):
+        """The run's :class:`~sim_nodes.solver.energy.EnergyHistory`, built once (the
+        divergence check and the result both read it)."""
+        from sim_nodes.solver.energy import energy_history  # that module reads RawResult
+
+        return energy_history(self)
+
+    @functools.cached_property
     def divergence(self) -> str:
         """Where the run stopped being a solution (empty where every sensor and energy term
         is finite and the energy balance holds to UNSTABLE_ENERGY_ERROR): an explicit step too
@@ -946,11 +954,9 @@ class RawResult:
         that stays finite, so the first sample that is not finite, or whose energy balance
         fails, says where, not which element.  Scanned once per run, whichever caller asks
         first."""
-        from sim_nodes.solver.energy import energy_history  # it reads RawResult
-
         finite = np.isfinite(self.sensors).all(axis=1) & np.isfinite(self.energy).all(axis=1)
         if finite.all():
-            error = np.abs(energy_history(self).energy_error)
+            error = np.abs(self.energy_history.energy_error)
             if error.max() <= UNSTABLE_ENERGY_ERROR:
                 return ""
             finite = error <= UNSTABLE_ENERGY_ERROR

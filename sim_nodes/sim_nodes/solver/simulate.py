@@ -14,7 +14,7 @@ from msgs_py.catalogue import CATALOGUE
 from msgs_py.channelset import ChannelSet
 from msgs_py.errors import InputError
 from sim_nodes.solver.daq import acquire, sensor_models
-from sim_nodes.solver.energy import EnergyHistory, energy_history
+from sim_nodes.solver.energy import EnergyHistory
 from sim_nodes.solver.model import RawResult, assemble_variants, run_model
 from sim_nodes.solver.scenario import Scenario
 
@@ -60,7 +60,7 @@ def _result(scenario: Scenario, raw: RawResult, seed: int | None) -> SimResult:
         "end": raw.t0 + (channels.n_samples - 1) / raw.fs,
     }
     speed = math.sqrt(2.0 * raw.model.gravity * height)
-    return SimResult(channels, events, energy_history(raw), speed, raw)
+    return SimResult(channels, events, raw.energy_history, speed, raw)
 
 
 class SolverDivergedError(InputError):
