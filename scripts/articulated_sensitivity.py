@@ -18,12 +18,12 @@ lumbar peak at CFC 600 (the criteria's class) and the chest's at CFC 180:
 """
 from __future__ import annotations
 
-import math
 import sys
 
 from rig_nodes.core.cfc import filter_channelset
 from rig_nodes.core.drop_figures import drop_figures, energy_split, lumbar_share
 from sim_nodes.solver import load_scenario, simulate
+from sim_nodes.solver.scenario import hinge_penalty_overrides
 from sim_nodes.solver.simulate import SolverDivergedError
 
 ONE_AT_A_TIME = (
@@ -68,9 +68,7 @@ def penalty_table(name: str, base, measure, header: str, show) -> None:
     print(f"\n{name}: every hinge's penalty ({', '.join(hinges)}) scaled together")
     print(header)
     for factor in PENALTY_FACTORS:
-        overrides = [f"joints.{n}.{key}={base.get(f'joints.{n}.{key}') * scale!r}"
-                     for n in hinges
-                     for key, scale in (("stiffness_npm", factor), ("damping_nspm", math.sqrt(factor)))]
+        overrides = hinge_penalty_overrides(base, factor)
         for substeps in SUBSTEPS:
             try:
                 f = measure(name, [*overrides, f"record.substeps={substeps}"])

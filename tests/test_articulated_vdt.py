@@ -140,12 +140,11 @@ def test_an_unstable_run_that_stays_finite_is_refused():
     """Every hinge's penalty x64 at 4 substeps: a mode grows geometrically through the record yet
     no sample overflows, so only the energy balance shows that it is no solution."""
     from sim_nodes.solver.model import UNSTABLE_ENERGY_ERROR
+    from sim_nodes.solver.scenario import hinge_penalty_overrides
     from sim_nodes.solver.simulate import SolverDivergedError
 
-    base = load_scenario("vdt-10g-articulated")
-    hinges = [n for n, j in base.to_dict()["joints"].items() if j["type"] == "revolute"]
-    overrides = [f"joints.{n}.{key}={base.get(f'joints.{n}.{key}') * scale!r}" for n in hinges
-                 for key, scale in (("stiffness_npm", 64.0), ("damping_nspm", 8.0))]
+    overrides = hinge_penalty_overrides(load_scenario("vdt-10g-articulated"), 64.0)
+    assert len(overrides) == 18  # 9 hinges' stiffness and damping
     stiff = load_scenario("vdt-10g-articulated", [*overrides, "record.substeps=4"])
     raw = integrate(stiff)
     assert np.isfinite(raw.sensors).all() and np.isfinite(raw.energy).all()

@@ -28,6 +28,7 @@ Any problem raises :class:`ScenarioError` with a one-line message naming the key
 from __future__ import annotations
 
 import copy
+import math
 import re
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -724,6 +725,16 @@ def apply_overrides(data: Mapping[str, Any], overrides: Sequence[str]) -> dict[s
             raise ScenarioError(f"{path}: missing value")
         node[leaf] = value
     return result
+
+
+def hinge_penalty_overrides(scenario: Scenario, factor: float) -> list[str]:
+    """Overrides scaling every revolute joint's penalty (the stiffness on its separation) by
+    ``factor`` and its damping by √factor (the same fraction of critical): whether a figure has
+    converged with the penalty, as it must with the step."""
+    return [f"joints.{name}.{key}={scenario.get(f'joints.{name}.{key}') * scale!r}"
+            for name, joint in scenario.to_dict().get("joints", {}).items()
+            if joint["type"] == "revolute"
+            for key, scale in (("stiffness_npm", factor), ("damping_nspm", math.sqrt(factor)))]
 
 
 def list_scenarios() -> list[str]:
