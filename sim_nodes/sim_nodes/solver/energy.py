@@ -12,8 +12,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sim_nodes.solver.model import RawResult
-
 
 @dataclass(frozen=True)
 class EnergyHistory:
@@ -64,8 +62,10 @@ ENERGY_GROUPS = {"ground": "ground", "subfloor": "subfloor", "seat_ea": "seat ab
                  "cushion": "cushion", "atd": "occupant joints", "restraint": "belts"}
 
 
-def energy_history(raw: RawResult) -> EnergyHistory:
-    """Energy history of a raw model run (per family when the run kept its full state)."""
+def energy_history(raw) -> EnergyHistory:
+    """Energy history of ``raw``, a model run (:class:`sim_nodes.solver.model.RawResult`, which
+    builds its own through this function, so this module does not import it), per family when
+    the run kept its full state."""
     e = raw.energy
     kinetic, leapfrog, potential, stored, work, base_work = (e[:, i] for i in range(6))
     dissipated: dict[str, np.ndarray] = {}

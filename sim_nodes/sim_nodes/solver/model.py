@@ -38,6 +38,7 @@ from numba import njit
 
 from msgs_py.catalogue import G0
 from sim_nodes.solver import elements, laws, planar
+from sim_nodes.solver.energy import EnergyHistory, energy_history
 from sim_nodes.solver.kernel_cache import drop_stale_cache
 from sim_nodes.solver.scenario import BASE, Cable, Contact, Joint, Scenario
 
@@ -939,11 +940,9 @@ class RawResult:
                 f"is not static (raise record.settle_s)")
 
     @functools.cached_property
-    def energy_history(self):
+    def energy_history(self) -> EnergyHistory:
         """The run's :class:`~sim_nodes.solver.energy.EnergyHistory`, built once (the
         divergence check and the result both read it)."""
-        from sim_nodes.solver.energy import energy_history  # that module reads RawResult
-
         return energy_history(self)
 
     @functools.cached_property
