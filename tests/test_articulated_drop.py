@@ -195,3 +195,27 @@ def test_the_settling_ends_static_before_its_longest(scenario):
     np.testing.assert_array_equal(start_pose(3.0), shipped)
     early = np.abs(start_pose(0.3) - shipped).max()
     assert 1e-5 < early < 1e-3  # m or rad: it was still moving, by less than a millimetre
+
+
+def _lumbar_cfc180(scenario, factor: float, substeps: int) -> float:
+    from sim_nodes.solver.scenario import hinge_penalty_overrides
+
+    run = simulate(scenario.with_overrides([*hinge_penalty_overrides(scenario, factor),
+                                            f"record.substeps={substeps}"]))
+    return float(filter_channelset(run.channels, 180).channels["lumbar_fz"].max())
+
+
+def test_the_lumbar_figure_converges_for_a_rigid_spine(scenario):
+    """Every hinge's penalty x64 and x128 (8 substeps, stable): the figure of a rigid spine,
+    7.8 kN, where the penalty no longer moves it (scripts/articulated_sensitivity.py)."""
+    stiff, stiffer = _lumbar_cfc180(scenario, 64.0, 8), _lumbar_cfc180(scenario, 128.0, 8)
+    assert stiffer == pytest.approx(stiff, rel=0.01)
+    assert 7.0e3 < stiffer < 8.5e3
+
+
+@pytest.mark.xfail(strict=True, reason="the hinges' assumed penalty (2e7 N/m) is the spine's only axial "
+                   "compliance and its mode (117 Hz) is in the CFC 180 band: x4 moves the lumbar "
+                   "peak 15 % (hybrid3_50th.yaml's penalty tag; README, the articulated drop)")
+def test_the_lumbar_figure_does_not_hang_on_the_hinges_penalty(scenario):
+    shipped = _lumbar_cfc180(scenario, 1.0, 2)
+    assert _lumbar_cfc180(scenario, 4.0, 2) == pytest.approx(shipped, rel=0.02)
