@@ -20,10 +20,11 @@ from __future__ import annotations
 
 import sys
 
+from msgs_py.catalogue import G0
 from rig_nodes.core.cfc import filter_channelset
 from rig_nodes.core.drop_figures import drop_figures, energy_split, lumbar_share
 from sim_nodes.solver import load_scenario, simulate
-from sim_nodes.solver.scenario import hinge_penalty_overrides
+from sim_nodes.solver.scenario import hinge_penalty_overrides, hinges
 from sim_nodes.solver.simulate import SolverDivergedError
 
 ONE_AT_A_TIME = (
@@ -60,12 +61,11 @@ def peaks(name: str, overrides: list[str]) -> dict:
     """The lumbar peak (CFC 600) and the chest's (CFC 180), as the criteria filter them."""
     channels = simulate(load_scenario(name, overrides)).channels
     return {"lumbar_n": filter_channelset(channels, 600).channels["lumbar_fz"].max(),
-            "chest_g": abs(filter_channelset(channels, 180).channels["chest_az"]).max() / 9.80665}
+            "chest_g": abs(filter_channelset(channels, 180).channels["chest_az"]).max() / G0}
 
 
 def penalty_table(name: str, base, measure, header: str, show) -> None:
-    hinges = [n for n, j in base.to_dict()["joints"].items() if j["type"] == "revolute"]
-    print(f"\n{name}: every hinge's penalty ({', '.join(hinges)}) scaled together")
+    print(f"\n{name}: every hinge's penalty ({', '.join(hinges(base))}) scaled together")
     print(header)
     for factor in PENALTY_FACTORS:
         overrides = hinge_penalty_overrides(base, factor)

@@ -953,13 +953,12 @@ class RawResult:
         that stays finite, so the first sample that is not finite, or whose energy balance
         fails, says where, not which element.  Scanned once per run, whichever caller asks
         first."""
-        finite = np.isfinite(self.sensors).all(axis=1) & np.isfinite(self.energy).all(axis=1)
-        if finite.all():
-            error = np.abs(self.energy_history.energy_error)
-            if error.max() <= UNSTABLE_ENERGY_ERROR:
+        solution = np.isfinite(self.sensors).all(axis=1) & np.isfinite(self.energy).all(axis=1)
+        if solution.all():
+            solution = np.abs(self.energy_history.energy_error) <= UNSTABLE_ENERGY_ERROR
+            if solution.all():
                 return ""
-            finite = error <= UNSTABLE_ENERGY_ERROR
-        k = int(np.argmin(finite))
+        k = int(np.argmin(solution))
         step_us, substeps = self.model.step_s * 1e6, self.model.substeps
         if k == 0 and self.settling[0] > 0:
             factor = self.model.variants[self.variant].start[4]

@@ -727,13 +727,18 @@ def apply_overrides(data: Mapping[str, Any], overrides: Sequence[str]) -> dict[s
     return result
 
 
+def hinges(scenario: Scenario) -> list[str]:
+    """The names of the scenario's revolute joints, in file order."""
+    return [name for name, joint in scenario.to_dict().get("joints", {}).items()
+            if joint["type"] == "revolute"]
+
+
 def hinge_penalty_overrides(scenario: Scenario, factor: float) -> list[str]:
     """Overrides scaling every revolute joint's penalty (the stiffness on its separation) by
     ``factor`` and its damping by √factor (the same fraction of critical): whether a figure has
     converged with the penalty, as it must with the step."""
     return [f"joints.{name}.{key}={scenario.get(f'joints.{name}.{key}') * scale!r}"
-            for name, joint in scenario.to_dict().get("joints", {}).items()
-            if joint["type"] == "revolute"
+            for name in hinges(scenario)
             for key, scale in (("stiffness_npm", factor), ("damping_nspm", math.sqrt(factor)))]
 
 
