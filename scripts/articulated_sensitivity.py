@@ -4,7 +4,8 @@
 
 For a drop (default ``drop-3m05-articulated``) two tables, each row one run of ``simulate`` and
 ``drop_figures`` on its CFC 180 channels (the lumbar peak, its number of major peaks, the
-dynamic factor, the seat stroke, the front residual, the pelvis's rebound); for any other
+dynamic factor, the seat stroke, the front residual, the pelvis's rebound, and the share of its
+crush the subfloor has reached when the seat passes 2 mm: the order wants 99 %); for any other
 articulated scenario (the VDT's, the certification sled's) the second table alone, with the
 lumbar peak at CFC 600 (the criteria's class) and the chest's at CFC 180:
 
@@ -43,7 +44,8 @@ ONE_AT_A_TIME = (
 PENALTY_FACTORS = (0.5, 1, 2, 4, 8, 16, 32, 64, 128)
 DAMPING_FACTORS = (1, 4, 7, 10, 14, 20)
 SUBSTEPS = (2, 4, 8)
-HEADER = f"{'':44s} {'lumbar N':>9s} {'peaks':>5s} {'DF':>6s} {'stroke mm':>9s} {'front mm':>8s} {'pelvis m/s':>10s}"
+HEADER = (f"{'':44s} {'lumbar N':>9s} {'peaks':>5s} {'DF':>6s} {'stroke mm':>9s} {'front mm':>8s} "
+          f"{'pelvis m/s':>10s} {'crush %':>7s}")
 
 
 def figures(name: str, overrides: list[str]) -> dict:
@@ -56,7 +58,8 @@ def figures(name: str, overrides: list[str]) -> dict:
 def row(label: str, f: dict) -> str:
     return (f"{label:44s} {f['lumbar_peak_n']:9.0f} {f['lumbar_peak_count']:5d} "
             f"{f['dynamic_factor']:6.3f} {f['seat_stroke_max_m'] * 1e3:9.1f} "
-            f"{f['subfloor_residual_front_m'] * 1e3:8.1f} {f['pelvis_rebound_mps']:10.2f}")
+            f"{f['subfloor_residual_front_m'] * 1e3:8.1f} {f['pelvis_rebound_mps']:10.2f} "
+            f"{f['subfloor_crush_at_stroke_start'] * 100:7.1f}")
 
 
 def peaks(name: str, overrides: list[str]) -> dict:

@@ -223,6 +223,16 @@ def _lumbar_cfc180(scenario, factor: float, substeps: int) -> float:
     return float(filter_channelset(run.channels, 180).channels["lumbar_fz"].max())
 
 
+@pytest.mark.xfail(strict=True, reason="the seat's absorber reaches its plateau with the floor still "
+                   "sinking at 1.6 m/s: the seat passes 2 mm with the subfloor at 96.5 % of its "
+                   "crush (95.4-98.0 % with any assumed value of scripts/articulated_sensitivity.py "
+                   "halved or doubled; README, the articulated drop)")
+def test_the_subfloor_has_crushed_before_the_seat_strokes(scenario):
+    figures = drop_figures(filter_channelset(simulate(scenario).channels, 180))
+    assert figures.subfloor_crush_at_stroke_start >= 0.99
+    assert figures.ea_strokes_after_subfloor
+
+
 def test_the_lumbar_figure_converges_for_a_rigid_spine(scenario):
     """Every hinge's penalty x64 and x128 (8 substeps, stable): the figure of a rigid spine,
     7.8 kN, where the penalty no longer moves it (scripts/articulated_sensitivity.py)."""

@@ -107,6 +107,32 @@ def test_subfloor_crushes_before_the_seat_strokes(figures):
     assert figures["ea_strokes_after_subfloor"]
 
 
+def test_the_order_is_read_where_the_seat_passes_its_2_mm():
+    """A subfloor that crushes c(t) = C (1 - e^(-t/τ)) and a seat that passes 2 mm at t_s: the
+    subfloor is done (99 %) at τ ln 100, and at t_s it has crushed 1 - e^(-t_s/τ) of its crush
+    (its largest: the record's last sample)."""
+    fs, tau, t_s = 100000.0, 0.006, 0.02
+    t = np.arange(0, 0.1, 1 / fs)
+    crush = 0.2 * (1.0 - np.exp(-t / tau))
+    stroke = np.where(t >= t_s, 0.003 + (t - t_s), 0.0)
+    zeros = np.zeros(t.size)
+    ch = ChannelSet(fs, 0.0, {"lumbar_fz": zeros, "seat_ea_fz": zeros, "seat_stroke": stroke,
+                              "subfloor_stroke_front": 0.6 * crush,
+                              "subfloor_stroke_rear": 0.4 * crush})
+    f = drop_figures(ch)
+    assert f.seat_ea_stroke_start_s == pytest.approx(t_s, abs=1.5 / fs)
+    assert f.subfloor_crush_done_s == pytest.approx(tau * np.log(100.0), abs=1.5 / fs)
+    assert f.subfloor_crush_at_stroke_start == pytest.approx(
+        (1.0 - np.exp(-t_s / tau)) / (1.0 - np.exp(-t[-1] / tau)), rel=1e-3)
+    assert not f.ea_strokes_after_subfloor  # 20 ms is before the 27.6 ms of 99 %
+    # a seat that never strokes, or a subfloor that never crushes: no share to give
+    still = ChannelSet(fs, 0.0, {**ch.channels, "seat_stroke": zeros})
+    assert drop_figures(still).subfloor_crush_at_stroke_start is None
+    rigid = ChannelSet(fs, 0.0, {**ch.channels, "subfloor_stroke_front": zeros,
+                                 "subfloor_stroke_rear": zeros})
+    assert drop_figures(rigid).subfloor_crush_at_stroke_start is None
+
+
 def test_front_crushes_more_than_rear(figures):
     assert figures["subfloor_residual_front_m"] > figures["subfloor_residual_rear_m"]
 

@@ -64,8 +64,10 @@ def format_figures(figures: dict) -> str:
     lead = (figures["seat_ea_stroke_start_s"] - figures["subfloor_crush_done_s"]) * 1e3
     rows.append(f"{'seat EA strokes after subfloor':<32}{'yes' if order_ok else 'no':>10}  "
                 f"{'columns crush first':<24}{'':<18}{'yes' if order_ok else 'NO'}")
+    at_start = figures.get("subfloor_crush_at_stroke_start")
+    crushed = "" if at_start is None else f"; the subfloor then at {at_start:.1%} of it"
     rows.append(f"  (seat past {STROKE_START_M * 1e3:g} mm {lead:+.1f} ms after the subfloor "
-                f"at {CRUSH_DONE_FRACTION:.0%} of its crush)")
+                f"at {CRUSH_DONE_FRACTION:.0%} of its crush{crushed})")
     rows.append(f"{'seat stroke [mm]':<32}{figures['seat_stroke_max_m'] * 1e3:>10.1f}  "
                 f"{'energy budget ~95-125':<24}")
     factor = figures.get("dynamic_factor")

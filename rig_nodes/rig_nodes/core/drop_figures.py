@@ -79,6 +79,10 @@ class DropFigures:
     pelvis_rebound_mps: float | None  # the pelvis's over the floor (None: no pelvis/floor channels)
     lumbar_share: float | None = None  # quasi-static share of the EA load in the lumbar cell
     energy_split_j: dict[str, float] | None = None  # energy absorbed per element family
+    # the subfloor's summed crush when the seat passes STROKE_START_M, over its largest crush:
+    # how far from done the subfloor is where the order is decided (None: the seat never
+    # strokes, or the subfloor never crushes)
+    subfloor_crush_at_stroke_start: float | None = None
 
     @property
     def ea_strokes_after_subfloor(self) -> bool:
@@ -116,7 +120,8 @@ def drop_figures(chset: ChannelSet, lumbar_share: float | None = None,
     STROKING_RATE_FRACTION of its peak stroke rate: the elastic onset, the stop and the
     rebound oscillations are left out.  The order: the subfloor has crushed at
     ``crush_done_fraction`` (CRUSH_DONE_FRACTION) of its largest crush, the seat strokes once
-    past STROKE_START_M.
+    past STROKE_START_M; ``subfloor_crush_at_stroke_start`` says what share of its largest crush
+    the subfloor has crushed by then.
 
     Rebound speeds, after the seat's largest stroke: the bucket's from the stroke's rate; the
     pelvis's over the floor from the integral of the difference of their accelerometers (both
@@ -138,6 +143,8 @@ def drop_figures(chset: ChannelSet, lumbar_share: float | None = None,
     crush_done = t[np.argmax(crush >= crush_done_fraction * crush.max())]
     moving = np.flatnonzero(stroke > STROKE_START_M)
     ea_start = float(t[moving[0]]) if moving.size else float("inf")
+    crush_at_start = float(crush[moving[0]] / crush.max()) \
+        if moving.size and crush.max() > 0.0 else None
     deepest = int(np.argmax(stroke))
     pelvis_rebound = None
     if "pelvis_az" in ch and "floor_az" in ch:
@@ -157,6 +164,7 @@ def drop_figures(chset: ChannelSet, lumbar_share: float | None = None,
         pelvis_rebound_mps=pelvis_rebound,
         lumbar_share=lumbar_share,
         energy_split_j=dict(energy_split_j) if energy_split_j is not None else None,
+        subfloor_crush_at_stroke_start=crush_at_start,
     )
 
 
