@@ -17,6 +17,8 @@ lumbar peak at CFC 600 (the criteria's class) and the chest's at CFC 180:
    from 0.5 to 128 times the shipped value, each at the fewest record substeps (2, 4 or 8) that
    stay stable: whether the figures have converged with the penalty, as they must with the step;
    then the penalty's damping alone, from 1 to 20 times the shipped value.
+3. (a drop) the subfloor stronger than its published sizing, every column's ``force_scale``
+   together from 1.06 to 1.3: whether the floor's side decides the order of crush and stroke.
 """
 from __future__ import annotations
 
@@ -44,6 +46,7 @@ ONE_AT_A_TIME = (
 PENALTY_FACTORS = (0.5, 1, 2, 4, 8, 16, 32, 64, 128)
 DAMPING_FACTORS = (1, 4, 7, 10, 14, 20)
 SUBSTEPS = (2, 4, 8)
+SUBFLOOR_FACTORS = (1.06, 1.12, 1.2, 1.3)
 HEADER = (f"{'':44s} {'lumbar N':>9s} {'peaks':>5s} {'DF':>6s} {'stroke mm':>9s} {'front mm':>8s} "
           f"{'pelvis m/s':>10s} {'crush %':>7s}")
 
@@ -103,6 +106,13 @@ def main(argv: list[str]) -> int:
         for factor in (0.5, 2.0):
             print(row(f"{path} x{factor:g}", figures(name, [f"{path}={value * factor!r}"])), flush=True)
     penalty_table(name, base, figures, HEADER, row)
+    columns = [e.name for e in base.rig.elements if e.family == "subfloor"]
+    print(f"\n{name}: every subfloor column's force_scale ({', '.join(columns)}) together")
+    print(HEADER)
+    for factor in SUBFLOOR_FACTORS:
+        overrides = [f"elements.{c}.force_scale={base.get(f'elements.{c}.force_scale') * factor!r}"
+                     for c in columns]
+        print(row(f"subfloor x{factor:g}", figures(name, overrides)), flush=True)
     return 0
 
 
