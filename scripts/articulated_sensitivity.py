@@ -18,7 +18,10 @@ lumbar peak at CFC 600 (the criteria's class) and the chest's at CFC 180:
    stay stable: whether the figures have converged with the penalty, as they must with the step;
    then the penalty's damping alone, from 1 to 20 times the shipped value.
 3. (a drop) the subfloor stronger than its published sizing, every column's ``force_scale``
-   together from 1.06 to 1.3: whether the floor's side decides the order of crush and stroke.
+   together from 1.06 to 1.3: whether the floor's side decides the order of crush and stroke;
+4. (a drop) the first table's largest levers softened together (the seat pan, the flesh's
+   damping, the cushion's scale): what reaching the lumbar band would cost the held-out rear
+   residual. Not a fit either: a handful of fixed combinations.
 """
 from __future__ import annotations
 
@@ -47,8 +50,15 @@ PENALTY_FACTORS = (0.5, 1, 2, 4, 8, 16, 32, 64, 128)
 DAMPING_FACTORS = (1, 4, 7, 10, 14, 20)
 SUBSTEPS = (2, 4, 8)
 SUBFLOOR_FACTORS = (1.06, 1.12, 1.2, 1.3)
+PAN = "elements.seat_pan.stiffness_npm"
+FLESH_DAMPING = "elements.buttock.damping_nspm"
+CUSHION_SCALE = "contacts.cushion.exponential_a_n"
+SHORT = {PAN: "pan k", FLESH_DAMPING: "flesh c", CUSHION_SCALE: "cushion a"}
+SOFTER_TOGETHER = ({PAN: 0.5, FLESH_DAMPING: 0.5}, {PAN: 0.5, CUSHION_SCALE: 2.0},
+                   {PAN: 0.5, FLESH_DAMPING: 0.5, CUSHION_SCALE: 2.0}, {PAN: 0.25},
+                   {PAN: 0.25, FLESH_DAMPING: 0.5})
 HEADER = (f"{'':44s} {'lumbar N':>9s} {'peaks':>5s} {'DF':>6s} {'stroke mm':>9s} {'front mm':>8s} "
-          f"{'pelvis m/s':>10s} {'crush %':>7s}")
+          f"{'rear mm':>7s} {'pelvis m/s':>10s} {'crush %':>7s}")
 
 
 def figures(name: str, overrides: list[str]) -> dict:
@@ -61,7 +71,8 @@ def figures(name: str, overrides: list[str]) -> dict:
 def row(label: str, f: dict) -> str:
     return (f"{label:44s} {f['lumbar_peak_n']:9.0f} {f['lumbar_peak_count']:5d} "
             f"{f['dynamic_factor']:6.3f} {f['seat_stroke_max_m'] * 1e3:9.1f} "
-            f"{f['subfloor_residual_front_m'] * 1e3:8.1f} {f['pelvis_rebound_mps']:10.2f} "
+            f"{f['subfloor_residual_front_m'] * 1e3:8.1f} "
+            f"{f['subfloor_residual_rear_m'] * 1e3:7.1f} {f['pelvis_rebound_mps']:10.2f} "
             f"{f['subfloor_crush_at_stroke_start'] * 100:7.1f}")
 
 
@@ -113,6 +124,12 @@ def main(argv: list[str]) -> int:
         overrides = [f"elements.{c}.force_scale={base.get(f'elements.{c}.force_scale') * factor!r}"
                      for c in columns]
         print(row(f"subfloor x{factor:g}", figures(name, overrides)), flush=True)
+    print(f"\n{name}: the largest levers softened together")
+    print(HEADER)
+    for combination in SOFTER_TOGETHER:
+        label = ", ".join(f"{SHORT[path]} x{f:g}" for path, f in combination.items())
+        overrides = [f"{path}={base.get(path) * f!r}" for path, f in combination.items()]
+        print(row(label, figures(name, overrides)), flush=True)
     return 0
 
 
