@@ -115,6 +115,23 @@ def test_the_seats_position_is_solved_for_the_front_residual_and_predicts_the_re
     assert bands[record["holdout"]].met_by(figures.subfloor_residual_rear_m)
 
 
+def test_softening_the_assumed_load_paths_to_the_band_breaks_the_held_out_rear_residual(scenario):
+    """README, "What reaching the band would cost": the seat pan x0.25 and the flesh's damping
+    x0.5 (scripts/articulated_sensitivity.py's last table) bring the lumbar peak into the
+    articulated dummy's band (5.7-7.7 kN) and the order right, keep the calibrated front
+    residual in its band, and take the held-out rear one far below its own."""
+    overrides = [f"{path}={scenario.get(path) * factor!r}" for path, factor in
+                 (("elements.seat_pan.stiffness_npm", 0.25), ("elements.buttock.damping_nspm", 0.5))]
+    softened = load_scenario(NAME, overrides)
+    figures = drop_figures(filter_channelset(simulate(softened).channels, 180),
+                           lumbar_share(softened))
+    bands = {t.key: t for t in PUBLISHED_DROP_TEST}
+    assert 5.7e3 < figures.lumbar_peak_n < 7.7e3
+    assert figures.ea_strokes_after_subfloor
+    assert bands["subfloor_residual_front_m"].met_by(figures.subfloor_residual_front_m)
+    assert figures.subfloor_residual_rear_m < bands["subfloor_residual_rear_m"].low - 0.03
+
+
 def _world(raw, body, point):
     """A body-fixed point's rig-frame path over a run, and the body's pitch."""
     topo, pose0, u = raw.model.topology, raw.model.variants[0].pose0, raw.displacement
