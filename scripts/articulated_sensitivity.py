@@ -20,8 +20,12 @@ lumbar peak at CFC 600 (the criteria's class) and the chest's at CFC 180:
 3. (a drop) the subfloor stronger than its published sizing, every column's ``force_scale``
    together from 1.06 to 1.3: whether the floor's side decides the order of crush and stroke;
 4. (a drop) the first table's largest levers softened together (the seat pan, the flesh's
-   damping, the cushion's scale): what reaching the lumbar band would cost the held-out rear
-   residual. Not a fit either: a handful of fixed combinations.
+   damping, the cushion's scale): what reaching the lumbar band takes. Not a fit either: a
+   handful of fixed combinations.
+
+Beside the rear residual (the rear stroke channel's last sample, as ``drop_figures`` reads it)
+each row gives the rear column's plastic set ("set mm"): where they differ, the floor's rear is
+still off its columns at the record's end.
 """
 from __future__ import annotations
 
@@ -58,21 +62,27 @@ SOFTER_TOGETHER = ({PAN: 0.5, FLESH_DAMPING: 0.5}, {PAN: 0.5, CUSHION_SCALE: 2.0
                    {PAN: 0.5, FLESH_DAMPING: 0.5, CUSHION_SCALE: 2.0}, {PAN: 0.25},
                    {PAN: 0.25, FLESH_DAMPING: 0.5})
 HEADER = (f"{'':44s} {'lumbar N':>9s} {'peaks':>5s} {'DF':>6s} {'stroke mm':>9s} {'front mm':>8s} "
-          f"{'rear mm':>7s} {'pelvis m/s':>10s} {'crush %':>7s}")
+          f"{'rear mm':>7s} {'set mm':>6s} {'pelvis m/s':>10s} {'crush %':>7s}")
 
 
 def figures(name: str, overrides: list[str]) -> dict:
+    """The drop figures, and the rear column's plastic set at the record's end: the crush a lab
+    measures once the rig is at rest, where the rear stroke channel's last sample (the figures'
+    residual) reads less while the floor's rear is still lifted off its columns."""
     scenario = load_scenario(name, overrides)
     result = simulate(scenario)
-    return drop_figures(filter_channelset(result.channels, 180), lumbar_share(scenario),
-                        energy_split(result.energy)).to_dict()
+    f = drop_figures(filter_channelset(result.channels, 180), lumbar_share(scenario),
+                     energy_split(result.energy)).to_dict()
+    rear = result.raw.element(scenario.get("sensors.subfloor_stroke_rear")["element"])
+    return {**f, "rear_set_m": float(result.raw.plastic[-1, rear])}
 
 
 def row(label: str, f: dict) -> str:
     return (f"{label:44s} {f['lumbar_peak_n']:9.0f} {f['lumbar_peak_count']:5d} "
             f"{f['dynamic_factor']:6.3f} {f['seat_stroke_max_m'] * 1e3:9.1f} "
             f"{f['subfloor_residual_front_m'] * 1e3:8.1f} "
-            f"{f['subfloor_residual_rear_m'] * 1e3:7.1f} {f['pelvis_rebound_mps']:10.2f} "
+            f"{f['subfloor_residual_rear_m'] * 1e3:7.1f} {f['rear_set_m'] * 1e3:6.1f} "
+            f"{f['pelvis_rebound_mps']:10.2f} "
             f"{f['subfloor_crush_at_stroke_start'] * 100:7.1f}")
 
 

@@ -115,21 +115,43 @@ def test_the_seats_position_is_solved_for_the_front_residual_and_predicts_the_re
     assert bands[record["holdout"]].met_by(figures.subfloor_residual_rear_m)
 
 
-def test_softening_the_assumed_load_paths_to_the_band_breaks_the_held_out_rear_residual(scenario):
-    """README, "What reaching the band would cost": the seat pan x0.25 and the flesh's damping
-    x0.5 (scripts/articulated_sensitivity.py's last table) bring the lumbar peak into the
-    articulated dummy's band (5.7-7.7 kN) and the order right, keep the calibrated front
-    residual in its band, and take the held-out rear one far below its own."""
+def _column_sets(result, scenario) -> dict[str, float]:
+    """The plastic set at the record's end of the column each subfloor stroke channel reads."""
+    return {side: float(result.raw.plastic[-1, result.raw.element(
+        scenario.get(f"sensors.subfloor_stroke_{side}")["element"])]) for side in ("front", "rear")}
+
+
+def test_the_shipped_residual_channels_read_the_columns_sets(scenario):
+    """The residuals the figures read are the stroke channels' last samples; a lab measures the
+    columns' plastic set with the rig at rest. In the shipped run the floor is back on its
+    columns by 300 ms (within 1 mm); it was not at 200 ms, lifted while the occupant rebounds."""
+    result = simulate(scenario)
+    channels = result.channels.channels
+    sets = _column_sets(result, scenario)
+    for side in ("front", "rear"):
+        assert channels[f"subfloor_stroke_{side}"][-1] == pytest.approx(sets[side], abs=1e-3)
+
+
+def test_softened_load_paths_reach_the_lumbar_band_with_the_columns_sets_in_theirs(scenario):
+    """README, "What reaching the band takes": the seat pan x0.25 and the flesh's damping x0.5
+    (scripts/articulated_sensitivity.py's last table) bring the lumbar peak into the articulated
+    dummy's band (5.7-7.7 kN) and the order right, with both columns' plastic sets inside the
+    residual bands: the held-out residual does not rule them out. The bucket then climbs its
+    tracks far above its start (a compression-only absorber, no top stop), and the floor's rear
+    is still off its columns at the record's end: its channel reads far less than its set."""
     overrides = [f"{path}={scenario.get(path) * factor!r}" for path, factor in
                  (("elements.seat_pan.stiffness_npm", 0.25), ("elements.buttock.damping_nspm", 0.5))]
     softened = load_scenario(NAME, overrides)
-    figures = drop_figures(filter_channelset(simulate(softened).channels, 180),
-                           lumbar_share(softened))
+    result = simulate(softened)
+    figures = drop_figures(filter_channelset(result.channels, 180), lumbar_share(softened))
     bands = {t.key: t for t in PUBLISHED_DROP_TEST}
+    sets = _column_sets(result, softened)
     assert 5.7e3 < figures.lumbar_peak_n < 7.7e3
     assert figures.ea_strokes_after_subfloor
-    assert bands["subfloor_residual_front_m"].met_by(figures.subfloor_residual_front_m)
-    assert figures.subfloor_residual_rear_m < bands["subfloor_residual_rear_m"].low - 0.03
+    assert bands["subfloor_residual_front_m"].met_by(sets["front"])
+    assert bands["subfloor_residual_rear_m"].met_by(sets["rear"])
+    assert result.channels.channels["seat_stroke"][-1] < -0.05  # the bucket 50 mm above its start
+    assert figures.subfloor_residual_rear_m < sets["rear"] - 0.03
 
 
 def _world(raw, body, point):
