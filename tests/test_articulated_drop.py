@@ -123,13 +123,22 @@ def _column_sets(result, scenario) -> dict[str, float]:
 
 def test_the_shipped_residual_channels_read_the_columns_sets(scenario):
     """The residuals the figures read are the stroke channels' last samples; a lab measures the
-    columns' plastic set with the rig at rest. In the shipped run the floor is back on its
-    columns by 300 ms (within 1 mm); it was not at 200 ms, lifted while the occupant rebounds."""
+    columns' plastic set with the rig at rest. In the shipped run the floor's rear passes within
+    1 mm of its set at 300 ms, still moving (the next test); at 200 ms it was lifted by 17 mm
+    while the occupant rebounds."""
     result = simulate(scenario)
     channels = result.channels.channels
     sets = _column_sets(result, scenario)
     for side in ("front", "rear"):
         assert channels[f"subfloor_stroke_{side}"][-1] == pytest.approx(sets[side], abs=1e-3)
+
+
+@pytest.mark.xfail(strict=True, reason="the floor's rear still moves 55 mm/s on its columns over "
+                   "the record's last 20 ms: the 300 ms record ends before the rig has come to "
+                   "rest after the rebound (README, the articulated drop)")
+def test_the_record_outlasts_the_rebound(scenario):
+    figures = drop_figures(filter_channelset(simulate(scenario).channels, 180))
+    assert figures.residuals_at_rest
 
 
 def test_softened_load_paths_reach_the_lumbar_band_with_the_columns_sets_in_theirs(scenario):

@@ -133,6 +133,27 @@ def test_the_order_is_read_where_the_seat_passes_its_2_mm():
     assert drop_figures(rigid).subfloor_crush_at_stroke_start is None
 
 
+def test_the_residuals_say_whether_the_floor_has_stopped_on_its_columns():
+    """Subfloor strokes that end at rest, and the same with the rear still rising at 0.1 m/s
+    over the last 50 ms: the end speed is that slope, and only the first is at rest."""
+    fs = 10000.0
+    t = np.arange(0, 0.3, 1 / fs)
+    front = np.minimum(t, 0.1)  # crushes at 1 m/s to 0.1 m, then rests
+    zeros = np.zeros(t.size)
+    channels = {"lumbar_fz": zeros, "seat_ea_fz": zeros, "seat_stroke": zeros,
+                "subfloor_stroke_front": front, "subfloor_stroke_rear": 0.8 * front}
+    still = drop_figures(ChannelSet(fs, 0.0, channels))
+    assert still.subfloor_end_speed_mps == pytest.approx(0.0, abs=1e-9)
+    assert still.residuals_at_rest
+    rising = 0.8 * front - 0.1 * np.maximum(t - 0.25, 0.0)
+    lifted = drop_figures(ChannelSet(fs, 0.0, {**channels, "subfloor_stroke_rear": rising}))
+    assert lifted.subfloor_end_speed_mps == pytest.approx(0.1, rel=1e-6)
+    assert lifted.residuals_at_rest is False
+    assert lifted.to_dict()["residuals_at_rest"] is False
+    short = ChannelSet(fs, 0.0, {k: v[:100] for k, v in channels.items()})  # 10 ms
+    assert drop_figures(short).residuals_at_rest is None
+
+
 def test_front_crushes_more_than_rear(figures):
     assert figures["subfloor_residual_front_m"] > figures["subfloor_residual_rear_m"]
 

@@ -58,7 +58,12 @@ def format_figures(figures: dict) -> str:
         band = f"{target.low * target.display_scale:g}..{target.high * target.display_scale:g}"
         rows.append(f"{target.label:<32}{value * target.display_scale:>10.1f}  "
                     f"{target.published:<24}{band:<18}{'yes' if target.met_by(value) else 'NO'}")
-    from rig_nodes.core.drop_figures import CRUSH_DONE_FRACTION, STROKE_START_M
+    from rig_nodes.core.drop_figures import CRUSH_DONE_FRACTION, RESIDUAL_WINDOW_S, STROKE_START_M
+
+    if figures.get("residuals_at_rest") is False:
+        rows.append(f"  (the floor still moves {figures['subfloor_end_speed_mps'] * 1e3:.0f} mm/s "
+                    f"on its columns over the record's last {RESIDUAL_WINDOW_S * 1e3:g} ms: the "
+                    f"residuals are a snapshot, not the rig at rest)")
 
     order_ok = figures["ea_strokes_after_subfloor"]
     lead = (figures["seat_ea_stroke_start_s"] - figures["subfloor_crush_done_s"]) * 1e3

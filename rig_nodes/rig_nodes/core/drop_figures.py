@@ -16,6 +16,13 @@ STROKE_START_M = 0.002
 # maximum (at 95 % the last millimetres of a crush that is still going on would count as done).
 CRUSH_DONE_FRACTION = 0.99
 STROKING_RATE_FRACTION = 0.2  # "stroking" = faster than 20 % of the peak stroke rate
+# The residual strokes are the stroke channels' last samples; a lab measures them with the rig at
+# rest. The floor's speed on its columns at the record's end is the least-squares slope of each
+# subfloor stroke channel over its last RESIDUAL_WINDOW_S (DAQ noise of 0.1 mm leaves ~1 mm/s);
+# faster than RESIDUAL_REST_SPEED_MPS (0.2 mm over the window), the residuals are a snapshot of
+# a floor still moving
+RESIDUAL_WINDOW_S = 0.02
+RESIDUAL_REST_SPEED_MPS = 0.01
 # Families of elements that carry the seat (and what is on it) down to the ground: not part of
 # the mass the seat's absorber decelerates (:func:`lumbar_share`)
 SUPPORT_FAMILIES = ("ground", "subfloor", "seat_ea")
@@ -83,6 +90,16 @@ class DropFigures:
     # how far from done the subfloor is where the order is decided (None: the seat never
     # strokes, or the subfloor never crushes)
     subfloor_crush_at_stroke_start: float | None = None
+    # the faster of the two subfloor stroke channels over the record's last RESIDUAL_WINDOW_S
+    # (m/s, either way): where the residuals are read
+    subfloor_end_speed_mps: float | None = None
+
+    @property
+    def residuals_at_rest(self) -> bool | None:
+        """Whether the floor has stopped on its columns where the residuals are read."""
+        if self.subfloor_end_speed_mps is None:
+            return None
+        return self.subfloor_end_speed_mps <= RESIDUAL_REST_SPEED_MPS
 
     @property
     def ea_strokes_after_subfloor(self) -> bool:
@@ -101,6 +118,7 @@ class DropFigures:
         d = asdict(self)
         d["ea_strokes_after_subfloor"] = self.ea_strokes_after_subfloor
         d["dynamic_factor"] = self.dynamic_factor
+        d["residuals_at_rest"] = self.residuals_at_rest
         return d
 
 
@@ -116,12 +134,13 @@ def drop_figures(chset: ChannelSet, lumbar_share: float | None = None,
     strokes; pelvis_az and floor_az for the pelvis rebound).
 
     Residual strokes are the last samples of the stroke channels (the record must run past the
-    rebound). The EA plateau is the median absorber load while the seat strokes faster than
-    STROKING_RATE_FRACTION of its peak stroke rate: the elastic onset, the stop and the
-    rebound oscillations are left out.  The order: the subfloor has crushed at
-    ``crush_done_fraction`` (CRUSH_DONE_FRACTION) of its largest crush, the seat strokes once
-    past STROKE_START_M; ``subfloor_crush_at_stroke_start`` says what share of its largest crush
-    the subfloor has crushed by then.
+    rebound: ``subfloor_end_speed_mps`` says how fast the floor still moves on its columns over
+    the last RESIDUAL_WINDOW_S, None for a record shorter than that). The EA plateau is the
+    median absorber load while the seat strokes faster than STROKING_RATE_FRACTION of its peak
+    stroke rate: the elastic onset, the stop and the rebound oscillations are left out.  The
+    order: the subfloor has crushed at ``crush_done_fraction`` (CRUSH_DONE_FRACTION) of its
+    largest crush, the seat strokes once past STROKE_START_M; ``subfloor_crush_at_stroke_start``
+    says what share of its largest crush the subfloor has crushed by then.
 
     Rebound speeds, after the seat's largest stroke: the bucket's from the stroke's rate; the
     pelvis's over the floor from the integral of the difference of their accelerometers (both
@@ -145,6 +164,10 @@ def drop_figures(chset: ChannelSet, lumbar_share: float | None = None,
     ea_start = float(t[moving[0]]) if moving.size else float("inf")
     crush_at_start = float(crush[moving[0]] / crush.max()) \
         if moving.size and crush.max() > 0.0 else None
+    tail = t >= t[-1] - RESIDUAL_WINDOW_S
+    end_speed = max(abs(float(np.polyfit(t[tail], ch[name][tail], 1)[0]))
+                    for name in ("subfloor_stroke_front", "subfloor_stroke_rear")) \
+        if t[-1] - t[0] >= RESIDUAL_WINDOW_S else None
     deepest = int(np.argmax(stroke))
     pelvis_rebound = None
     if "pelvis_az" in ch and "floor_az" in ch:
@@ -165,6 +188,7 @@ def drop_figures(chset: ChannelSet, lumbar_share: float | None = None,
         lumbar_share=lumbar_share,
         energy_split_j=dict(energy_split_j) if energy_split_j is not None else None,
         subfloor_crush_at_stroke_start=crush_at_start,
+        subfloor_end_speed_mps=end_speed,
     )
 
 
