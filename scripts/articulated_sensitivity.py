@@ -35,7 +35,7 @@ from msgs_py.catalogue import G0
 from rig_nodes.core.cfc import filter_channelset
 from rig_nodes.core.drop_figures import drop_figures, energy_split, lumbar_share
 from sim_nodes.solver import load_scenario, simulate
-from sim_nodes.solver.scenario import hinge_penalty_overrides, hinges
+from sim_nodes.solver.scenario import hinge_penalty_overrides, hinges, scaled_overrides
 from sim_nodes.solver.simulate import SolverDivergedError
 
 ONE_AT_A_TIME = (
@@ -73,8 +73,7 @@ def figures(name: str, overrides: list[str]) -> dict:
     result = simulate(scenario)
     f = drop_figures(filter_channelset(result.channels, 180), lumbar_share(scenario),
                      energy_split(result.energy)).to_dict()
-    rear = result.raw.element(scenario.get("sensors.subfloor_stroke_rear")["element"])
-    return {**f, "rear_set_m": float(result.raw.plastic[-1, rear])}
+    return {**f, "rear_set_m": result.raw.end_set("subfloor_stroke_rear")}
 
 
 def row(label: str, f: dict) -> str:
@@ -123,23 +122,21 @@ def main(argv: list[str]) -> int:
     print(HEADER)
     print(row("as shipped", figures(name, [])))
     for path in ONE_AT_A_TIME:
-        value = base.get(path)
         for factor in (0.5, 2.0):
-            print(row(f"{path} x{factor:g}", figures(name, [f"{path}={value * factor!r}"])), flush=True)
+            print(row(f"{path} x{factor:g}", figures(name, scaled_overrides(base, {path: factor}))),
+                  flush=True)
     penalty_table(name, base, figures, HEADER, row)
     columns = [e.name for e in base.rig.elements if e.family == "subfloor"]
     print(f"\n{name}: every subfloor column's force_scale ({', '.join(columns)}) together")
     print(HEADER)
     for factor in SUBFLOOR_FACTORS:
-        overrides = [f"elements.{c}.force_scale={base.get(f'elements.{c}.force_scale') * factor!r}"
-                     for c in columns]
+        overrides = scaled_overrides(base, {f"elements.{c}.force_scale": factor for c in columns})
         print(row(f"subfloor x{factor:g}", figures(name, overrides)), flush=True)
     print(f"\n{name}: the largest levers softened together")
     print(HEADER)
     for combination in SOFTER_TOGETHER:
         label = ", ".join(f"{SHORT[path]} x{f:g}" for path, f in combination.items())
-        overrides = [f"{path}={base.get(path) * f!r}" for path, f in combination.items()]
-        print(row(label, figures(name, overrides)), flush=True)
+        print(row(label, figures(name, scaled_overrides(base, combination))), flush=True)
     return 0
 
 

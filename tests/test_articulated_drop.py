@@ -16,7 +16,12 @@ from sim_nodes.solver.articulated import NAME, SEAT_X_BOUNDS_M, SEAT_X_M, build
 from sim_nodes.solver.dummies import load_dummy
 from sim_nodes.solver.energy import energy_history
 from sim_nodes.solver.model import assemble, integrate, run_model
-from sim_nodes.solver.scenario import SCENARIO_DIR, hinge_penalty_overrides, validate_scenario
+from sim_nodes.solver.scenario import (
+    SCENARIO_DIR,
+    hinge_penalty_overrides,
+    scaled_overrides,
+    validate_scenario,
+)
 
 
 @pytest.fixture(scope="module")
@@ -115,12 +120,6 @@ def test_the_seats_position_is_solved_for_the_front_residual_and_predicts_the_re
     assert bands[record["holdout"]].met_by(figures.subfloor_residual_rear_m)
 
 
-def _column_sets(result, scenario) -> dict[str, float]:
-    """The plastic set at the record's end of the column each subfloor stroke channel reads."""
-    return {side: float(result.raw.plastic[-1, result.raw.element(
-        scenario.get(f"sensors.subfloor_stroke_{side}")["element"])]) for side in ("front", "rear")}
-
-
 def test_the_shipped_residual_channels_read_the_columns_sets(scenario):
     """The residuals the figures read are the stroke channels' last samples; a lab measures the
     columns' plastic set with the rig at rest. In the shipped run the floor's rear passes within
@@ -128,9 +127,11 @@ def test_the_shipped_residual_channels_read_the_columns_sets(scenario):
     while the occupant rebounds."""
     result = simulate(scenario)
     channels = result.channels.channels
-    sets = _column_sets(result, scenario)
     for side in ("front", "rear"):
-        assert channels[f"subfloor_stroke_{side}"][-1] == pytest.approx(sets[side], abs=1e-3)
+        channel = f"subfloor_stroke_{side}"
+        assert channels[channel][-1] == pytest.approx(result.raw.end_set(channel), abs=1e-3)
+    with pytest.raises(ValueError, match="not an element's stroke"):
+        result.raw.end_set("lumbar_fz")
 
 
 @pytest.mark.xfail(strict=True, reason="the floor's rear still moves 55 mm/s on its columns over "
@@ -148,13 +149,12 @@ def test_softened_load_paths_reach_the_lumbar_band_with_the_columns_sets_in_thei
     residual bands: the held-out residual does not rule them out. The bucket then climbs its
     tracks far above its start (a compression-only absorber, no top stop), and the floor's rear
     is still off its columns at the record's end: its channel reads far less than its set."""
-    overrides = [f"{path}={scenario.get(path) * factor!r}" for path, factor in
-                 (("elements.seat_pan.stiffness_npm", 0.25), ("elements.buttock.damping_nspm", 0.5))]
-    softened = load_scenario(NAME, overrides)
+    softened = load_scenario(NAME, scaled_overrides(
+        scenario, {"elements.seat_pan.stiffness_npm": 0.25, "elements.buttock.damping_nspm": 0.5}))
     result = simulate(softened)
     figures = drop_figures(filter_channelset(result.channels, 180), lumbar_share(softened))
     bands = {t.key: t for t in PUBLISHED_DROP_TEST}
-    sets = _column_sets(result, softened)
+    sets = {side: result.raw.end_set(f"subfloor_stroke_{side}") for side in ("front", "rear")}
     assert 5.7e3 < figures.lumbar_peak_n < 7.7e3
     assert figures.ea_strokes_after_subfloor
     assert bands["subfloor_residual_front_m"].met_by(sets["front"])

@@ -932,6 +932,16 @@ class RawResult:
     def element(self, name: str) -> int:
         return self.model.topology.element_names.index(name)
 
+    def end_set(self, channel: str) -> float:
+        """The plastic set at the record's end of the element stroke ``channel`` reads, m: a
+        crush element's permanent crush, what a lab measures with the rig at rest (the channel's
+        last sample reads less while what it spans is still lifted off it)."""
+        topo = self.model.topology
+        k = topo.channels.index(channel)
+        if topo.sensor_kind[k] != SENSE_STROKE:
+            raise ValueError(f"{channel} is not an element's stroke")
+        return float(self.plastic[-1, topo.sensor_index[k, 0]])
+
     @property
     def settling_s(self) -> float:
         """How long the settling under the belts' pretension ran, s (0: none)."""

@@ -733,15 +733,21 @@ def hinges(scenario: Scenario) -> list[str]:
             if joint["type"] == "revolute"]
 
 
+def scaled_overrides(scenario: Scenario, factors: Mapping[str, float]) -> list[str]:
+    """Overrides setting each value path of ``factors`` to the scenario's own value times its
+    factor (``with_overrides`` form)."""
+    return [f"{path}={scenario.get(path) * factor!r}" for path, factor in factors.items()]
+
+
 def hinge_penalty_overrides(scenario: Scenario, factor: float,
                             damping_factor: float | None = None) -> list[str]:
     """Overrides scaling every revolute joint's penalty (the stiffness on its separation) by
     ``factor`` and its damping by ``damping_factor``, by default √factor (the same fraction of
     critical): whether a figure has converged with the penalty, as it must with the step."""
     damping = math.sqrt(factor) if damping_factor is None else damping_factor
-    return [f"joints.{name}.{key}={scenario.get(f'joints.{name}.{key}') * scale!r}"
-            for name in hinges(scenario)
-            for key, scale in (("stiffness_npm", factor), ("damping_nspm", damping))]
+    return scaled_overrides(scenario, {f"joints.{name}.{key}": scale for name in hinges(scenario)
+                                       for key, scale in (("stiffness_npm", factor),
+                                                          ("damping_nspm", damping))})
 
 
 def list_scenarios() -> list[str]:
