@@ -14,6 +14,7 @@ import numpy as np
 
 from sim_nodes.solver import load_scenario, simulate, simulate_batch
 from sim_nodes.solver.model import PARALLEL_FROM, integrate
+from sim_nodes.solver.scenario import scaled_overrides
 
 BATCH_VARIANTS = 1000
 VARIED = ("elements.seat_ea.plateau_n", "elements.lumbar.stiffness_npm")
@@ -23,10 +24,8 @@ def variants(n: int) -> list:
     """``n`` drop-3m05 variants: seat EA plateau and lumbar stiffness spread by ±5 % about the
     scenario's own (read from it: a copy of its numbers here had gone stale)."""
     base = load_scenario("drop-3m05")
-    own = [base.get(path) for path in VARIED]
     rng = np.random.default_rng(0)
-    return [base.with_overrides([f"{path}={value * f!r}"
-                                 for path, value, f in zip(VARIED, own, factors, strict=True)])
+    return [base.with_overrides(scaled_overrides(base, dict(zip(VARIED, factors, strict=True))))
             for factors in rng.uniform(0.95, 1.05, size=(n, len(VARIED))).tolist()]
 
 
@@ -80,14 +79,20 @@ def run_planar(repeats: int = 11, batch_variants: int = 200) -> dict[str, float]
     ms per run with ``batch_variants`` variants (lumbar hinge penalty stiffness spread by
     ±5 %); ``planar_over_1d_run_time``: a full run's wall time over the 1-D drop-3m05's, the
     two run in turn (the median of the ratios): this machine's speed drifts by up to 2× from one
-    minute to the next, the ratio much less."""
+    minute to the next, the ratio much less.  ``planar_settling_share``: the share of a full
+    run's wall time its settling under the belts' pretension takes, against the same run with
+    no settling (``record.settle_s`` 0) run in turn (the median of the rounds), and
+    ``planar_settling_s`` the simulated time that settling took (its steps do not change with
+    the integration step's length: a dynamic relaxation's time is set by the rig's slowest
+    modes)."""
     scenario = load_scenario(ARTICULATED)
+    unsettled = scenario.with_overrides(["record.settle_s=0.0"])
     one_d = load_scenario("drop-3m05")
-    lumbar_k = scenario.get("joints.lumbar.stiffness_npm")
     result = simulate(scenario)
     simulate(one_d)
+    simulate(unsettled)
     simulated = (result.channels.n_samples - 1) / result.channels.fs
-    walls, ratios = [], []
+    walls, ratios, settling = [], [], []
     for _ in range(repeats):
         start = time.perf_counter()
         simulate(scenario)
@@ -95,8 +100,12 @@ def run_planar(repeats: int = 11, batch_variants: int = 200) -> dict[str, float]
         start = time.perf_counter()
         simulate(one_d)
         ratios.append(walls[-1] / (time.perf_counter() - start))
+        start = time.perf_counter()
+        simulate(unsettled)
+        settling.append(1.0 - (time.perf_counter() - start) / walls[-1])
     rng = np.random.default_rng(0)
-    batch = [scenario.with_overrides([f"joints.lumbar.stiffness_npm={lumbar_k * f!r}"])
+    batch = [scenario.with_overrides(scaled_overrides(scenario,
+                                                      {"joints.lumbar.stiffness_npm": f}))
              for f in rng.uniform(0.95, 1.05, size=batch_variants).tolist()]
     simulate_batch(batch[:PARALLEL_FROM])
     start, cpu = time.perf_counter(), time.process_time()
@@ -104,6 +113,8 @@ def run_planar(repeats: int = 11, batch_variants: int = 200) -> dict[str, float]
     wall, cpu = time.perf_counter() - start, time.process_time() - cpu
     return {"planar_solver_rtf": simulated / statistics.median(walls),
             "planar_over_1d_run_time": statistics.median(ratios),
+            "planar_settling_share": statistics.median(settling),
+            "planar_settling_s": result.raw.settling_s,
             "planar_batch_runs_per_s": batch_variants / wall,
             "planar_batch_cpu_ms_per_run": 1e3 * cpu / batch_variants}
 

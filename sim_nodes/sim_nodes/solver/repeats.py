@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from msgs_py.channelset import ChannelSet
-from sim_nodes.solver.scenario import Scenario, ScenarioError
+from sim_nodes.solver.scenario import Scenario, ScenarioError, scaled_overrides
 
 
 def draw_repeats(scenario: Scenario, n: int, seed: int) -> list[Scenario]:
@@ -24,7 +24,7 @@ def draw_repeats(scenario: Scenario, n: int, seed: int) -> list[Scenario]:
         gap = spread["gap_m_max"] * float(rng.uniform())
         overrides = [f"cushion.gap_m={gap!r}"]
         if scenario.has("pulse"):
-            overrides.append(f"pulse.peak_g={scenario.get('pulse.peak_g') * factor!r}")
+            overrides += scaled_overrides(scenario, {"pulse.peak_g": factor})
         out.append(scenario.with_overrides(overrides))
     return out
 
