@@ -142,6 +142,26 @@ def test_the_record_outlasts_the_rebound(scenario):
     assert figures.residuals_at_rest
 
 
+def test_the_figures_do_not_depend_on_how_long_the_record_runs_past_the_rebound(scenario):
+    """Run on to 500 ms, the record sees the bucket climb ~20 mm above its start, fall back
+    down its tracks and land on its crushed absorber (compression only, no top stop: README,
+    the articulated drop), and the floor come to rest on its columns. The plateau, the dynamic
+    factor, the peaks and the rebounds are the shipped record's; the residuals are now read at
+    rest, at the columns' sets."""
+    longer = scenario.with_overrides(["record.duration_s=0.5"])
+    shipped, run_on = (drop_figures(filter_channelset(simulate(s).channels, 180),
+                                    lumbar_share(s)) for s in (scenario, longer))
+    for key in ("seat_ea_plateau_n", "dynamic_factor", "lumbar_peak_n", "seat_rebound_mps",
+                "pelvis_rebound_mps", "seat_stroke_max_m", "subfloor_residual_front_m"):
+        assert getattr(run_on, key) == pytest.approx(getattr(shipped, key), rel=1e-3), key
+    result = simulate(longer)
+    stroke, t = result.channels.channels["seat_stroke"], result.channels.time
+    assert stroke[(t > 0.2) & (t < 0.3)].min() < -0.01 and stroke[-1] > 0.06  # it fell back
+    assert run_on.residuals_at_rest
+    assert run_on.subfloor_residual_rear_m == pytest.approx(
+        result.raw.end_set("subfloor_stroke_rear"), abs=2e-4)
+
+
 def test_softened_load_paths_reach_the_lumbar_band_with_the_columns_sets_in_theirs(scenario):
     """README, "What reaching the band takes": the seat pan x0.25 and the flesh's damping x0.5
     (scripts/articulated_sensitivity.py's last table) bring the lumbar peak into the articulated

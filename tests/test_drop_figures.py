@@ -14,8 +14,11 @@ from msgs_py.channelset import ChannelSet
 from rig_nodes.core.cfc import filter_channelset
 from rig_nodes.core.design.drop_calibration import CALIBRATED, HOLDOUT
 from rig_nodes.core.drop_figures import (
+    CRUSH_DEPTH_TOLERANCE_M,
     CRUSH_DONE_FRACTION,
     PUBLISHED_DROP_TEST,
+    STROKING_RATE_FRACTION,
+    crushing,
     drop_figures,
     energy_split,
     lumbar_share,
@@ -262,3 +265,27 @@ def test_the_design_engine_gives_the_recorded_objective_at_the_fit():
     assert engine.error_at(start) == pytest.approx(CALIBRATION["objective"], rel=1e-3)
     assert f"elements.seat_pan.stiffness_npm={float(CALIBRATION['overrides'][-1].split('=')[1])!r}" \
         in engine.evaluator.base_overrides
+
+
+def test_a_fall_back_onto_the_crushed_stroke_is_not_crush():
+    """An absorber that crushes 72 mm at 12 kN and 5 m/s, climbs 92 mm back up its tracks and
+    falls onto its set again at 1.5 m/s with no load (the articulated drop's record run on: its
+    bucket falls back onto its compression-only absorber at ~0.4 s) crushes on its first stroke
+    only: the plateau is its load. The stroke rate alone would take the fall, four times as
+    long as the crush, and give a plateau of zero."""
+    fs = 12500.0
+    t = np.arange(0.0, 0.6, 1.0 / fs)
+    crushed_at = 0.072 / 5.0
+    stroke = np.interp(t, [0.0, crushed_at, 0.1, 0.25, 0.25 + 0.092 / 1.5, 0.6],
+                       [0.0, 0.072, 0.072, -0.020, 0.072, 0.072])
+    force = np.where(t <= crushed_at, 12e3, 0.0)
+    mask = crushing(stroke, fs)
+    assert np.median(force[mask]) == 12e3
+    assert mask[(t > 0.0) & (t < crushed_at)].all()
+    # the fall's last millimetre is within the noise tolerance of the set: a few samples
+    falling = (t > crushed_at + 2.0 / fs) & (stroke < 0.072 - CRUSH_DEPTH_TOLERANCE_M)
+    assert not mask[falling].any() and mask[t > crushed_at + 2.0 / fs].sum() < 10
+    rate = np.gradient(stroke, 1.0 / fs)
+    by_rate = rate > STROKING_RATE_FRACTION * rate.max()
+    assert by_rate[t > 0.25].sum() > 3 * by_rate[t <= 0.1].sum()
+    assert np.median(force[by_rate]) == 0.0

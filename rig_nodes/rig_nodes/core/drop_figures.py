@@ -16,6 +16,10 @@ STROKE_START_M = 0.002
 # maximum (at 95 % the last millimetres of a crush that is still going on would count as done).
 CRUSH_DONE_FRACTION = 0.99
 STROKING_RATE_FRACTION = 0.2  # "stroking" = faster than 20 % of the peak stroke rate
+# An absorber crushes only where its stroke is at the deepest it has reached (within 10x the
+# DAQ's 0.1 mm stroke noise): a bucket that rebounds and falls back onto its crushed absorber
+# strokes fast with no load until it is back at its set
+CRUSH_DEPTH_TOLERANCE_M = 0.001
 # The residual strokes are the stroke channels' last samples; a lab measures them with the rig at
 # rest. The floor's speed on its columns at the record's end is the least-squares slope of each
 # subfloor stroke channel over its last RESIDUAL_WINDOW_S (DAQ noise of 0.1 mm leaves ~1 mm/s);
@@ -122,6 +126,20 @@ class DropFigures:
         return d
 
 
+def crushing(stroke: np.ndarray, fs: float, start_m: float = 0.0) -> np.ndarray:
+    """Samples at which a crush element (an energy absorber, a specimen) crushes: its stroke
+    ``stroke`` (m, compression +, sampled at ``fs``) past ``start_m``, within
+    CRUSH_DEPTH_TOLERANCE_M of the deepest it has reached so far, and rising faster than
+    STROKING_RATE_FRACTION of the fastest such rise.  Boolean mask, one per sample.  A stroke
+    that comes back down and falls onto its set again (a rebound, a record that outlasts it)
+    moves fast without crushing, and is left out."""
+    rate = np.gradient(stroke, 1.0 / fs)
+    deepest = (stroke > start_m) & (stroke >= np.maximum.accumulate(stroke)
+                                    - CRUSH_DEPTH_TOLERANCE_M)
+    fastest = max(float(rate[deepest].max()), 0.0) if deepest.any() else 0.0
+    return deepest & (rate > STROKING_RATE_FRACTION * fastest)
+
+
 def _rebound(speed_up: np.ndarray, after: int) -> float:
     """The largest upward speed from sample ``after`` on, m/s (0 if it never moves up)."""
     return max(float(speed_up[after:].max()), 0.0) if speed_up.size > after else 0.0
@@ -136,8 +154,9 @@ def drop_figures(chset: ChannelSet, lumbar_share: float | None = None,
     Residual strokes are the last samples of the stroke channels (the record must run past the
     rebound: ``subfloor_end_speed_mps`` says how fast the floor still moves on its columns over
     the last RESIDUAL_WINDOW_S, None for a record shorter than that). The EA plateau is the
-    median absorber load while the seat strokes faster than STROKING_RATE_FRACTION of its peak
-    stroke rate: the elastic onset, the stop and the rebound oscillations are left out.  The
+    median absorber load while the seat strokes (:func:`crushing`: at its deepest stroke so far,
+    faster than STROKING_RATE_FRACTION of its peak stroke rate): the elastic onset, the stop,
+    the rebound oscillations and a fall back onto the crushed stroke are left out.  The
     order: the subfloor has crushed at ``crush_done_fraction`` (CRUSH_DONE_FRACTION) of its
     largest crush, the seat strokes once past STROKE_START_M; ``subfloor_crush_at_stroke_start``
     says what share of its largest crush the subfloor has crushed by then.
@@ -156,7 +175,7 @@ def drop_figures(chset: ChannelSet, lumbar_share: float | None = None,
     stroke = ch["seat_stroke"]
     rate = np.gradient(stroke, 1.0 / fs)
     # (a seat that never moves up its stroke has no sample above a non-positive peak rate)
-    stroking = rate > STROKING_RATE_FRACTION * max(float(rate.max()), 0.0)
+    stroking = crushing(stroke, fs)
     plateau = float(np.median(ch["seat_ea_fz"][stroking])) if stroking.any() else 0.0
     crush = ch["subfloor_stroke_front"] + ch["subfloor_stroke_rear"]
     crush_done = t[np.argmax(crush >= crush_done_fraction * crush.max())]
@@ -243,7 +262,9 @@ def lumbar_share(scenario) -> float:
     masses = {b.name: b.mass_kg for b in rig.bodies}
 
     def mass(bodies) -> float:
-        return sum(masses[b] for b in bodies)
+        # in the rig's order, not the set's: a set's order follows the process's string hashes,
+        # and the sum's last digit with it
+        return sum(m for name, m in masses.items() if name in bodies)
 
     hinges = set(map(id, rig.joints))
     # an articulated occupant's mass above the cell: along its hinges only (the forearms rest
@@ -278,11 +299,11 @@ def specimen_figures(chset: ChannelSet, cells: float | None = None) -> dict:
     """Figures of a component drop test from ``specimen_fz`` and ``specimen_stroke``: the mean
     crush load while the specimen crushes past SPECIMEN_START_M faster than
     STROKING_RATE_FRACTION of its peak rate (the study's mean plateau), the maximum stroke, and
-    the plateau per cell when the specimen's cell count is known."""
+    the plateau per cell when the specimen's cell count is known (:func:`crushing`: a rebound's
+    fall back onto the crushed stroke is not crush)."""
     stroke, force = chset.channels["specimen_stroke"], chset.channels["specimen_fz"]
-    rate = np.gradient(stroke, 1.0 / chset.fs)
-    crushing = (stroke > SPECIMEN_START_M) & (rate > STROKING_RATE_FRACTION * max(rate.max(), 0.0))
-    plateau = float(np.mean(force[crushing])) if crushing.any() else 0.0
+    crushed = crushing(stroke, chset.fs, SPECIMEN_START_M)
+    plateau = float(np.mean(force[crushed])) if crushed.any() else 0.0
     out = {"specimen_plateau_n": plateau, "specimen_stroke_max_m": float(stroke.max()),
            "specimen_force_max_n": float(force.max())}
     if cells:
