@@ -122,65 +122,93 @@ def test_the_seats_position_is_solved_for_the_front_residual_and_predicts_the_re
 
 def test_the_shipped_residual_channels_read_the_columns_sets(scenario):
     """The residuals the figures read are the stroke channels' last samples; a lab measures the
-    columns' plastic set with the rig at rest. In the shipped run the floor's rear passes within
-    1 mm of its set at 300 ms, still moving (the next test); at 200 ms it was lifted by 17 mm
-    while the occupant rebounds."""
+    columns' plastic set with the rig at rest. The shipped record ends with the floor at rest
+    on its columns (the next test), each channel within 0.5 mm of its column's set (at 300 ms
+    the rear was lifted 54 mm off it by the rebound)."""
     result = simulate(scenario)
     channels = result.channels.channels
     for side in ("front", "rear"):
         channel = f"subfloor_stroke_{side}"
-        assert channels[channel][-1] == pytest.approx(result.raw.end_set(channel), abs=1e-3)
+        assert channels[channel][-1] == pytest.approx(result.raw.end_set(channel), abs=5e-4)
     with pytest.raises(ValueError, match="not an element's stroke"):
         result.raw.end_set("lumbar_fz")
 
 
-@pytest.mark.xfail(strict=True, reason="the floor's rear still moves 55 mm/s on its columns over "
-                   "the record's last 20 ms: the 300 ms record ends before the rig has come to "
-                   "rest after the rebound (README, the articulated drop)")
 def test_the_record_outlasts_the_rebound(scenario):
+    """The floor has come to rest on its columns by the record's end (600 ms: the 300 ms record
+    ended with its rear still moving 55 mm/s, and with the absorber holding the bucket the
+    floor is lifted off its columns until ~0.55 s)."""
     figures = drop_figures(filter_channelset(simulate(scenario).channels, 180))
     assert figures.residuals_at_rest
 
 
 def test_the_figures_do_not_depend_on_how_long_the_record_runs_past_the_rebound(scenario):
-    """Run on to 500 ms, the record sees the bucket climb ~20 mm above its start, fall back
-    down its tracks and land on its crushed absorber (compression only, no top stop: README,
-    the articulated drop), and the floor come to rest on its columns. The plateau, the dynamic
-    factor, the peaks and the rebounds are the shipped record's; the residuals are now read at
-    rest, at the columns' sets."""
-    longer = scenario.with_overrides(["record.duration_s=0.5"])
-    shipped, run_on = (drop_figures(filter_channelset(simulate(s).channels, 180),
-                                    lumbar_share(s)) for s in (scenario, longer))
+    """With drop-3m05's push-only absorber (no tension yield), run on from 300 to 500 ms, the
+    record sees the bucket climb ~20 mm above its start, fall back down its tracks and land on
+    its crushed absorber. The plateau, the dynamic factor, the peaks and the rebounds are the
+    300 ms record's (drop_figures.crushing: a fall back onto the crushed stroke is not crush)."""
+    push_only = ["elements.seat_ea.tension_yield_n=0.0"]
+    short, run_on = (scenario.with_overrides([*push_only, f"record.duration_s={d}"])
+                     for d in (0.3, 0.5))
+    figures = [drop_figures(filter_channelset(simulate(s).channels, 180), lumbar_share(s))
+               for s in (short, run_on)]
     for key in ("seat_ea_plateau_n", "dynamic_factor", "lumbar_peak_n", "seat_rebound_mps",
-                "pelvis_rebound_mps", "seat_stroke_max_m", "subfloor_residual_front_m"):
-        assert getattr(run_on, key) == pytest.approx(getattr(shipped, key), rel=1e-3), key
-    result = simulate(longer)
+                "pelvis_rebound_mps", "seat_stroke_max_m"):
+        assert getattr(figures[1], key) == pytest.approx(getattr(figures[0], key), rel=1e-3), key
+    result = simulate(run_on)
     stroke, t = result.channels.channels["seat_stroke"], result.channels.time
     assert stroke[(t > 0.2) & (t < 0.3)].min() < -0.01 and stroke[-1] > 0.06  # it fell back
-    assert run_on.residuals_at_rest
-    assert run_on.subfloor_residual_rear_m == pytest.approx(
-        result.raw.end_set("subfloor_stroke_rear"), abs=2e-4)
+
+
+def test_the_absorber_holds_the_bucket_on_its_crushed_stroke(scenario):
+    """The study's absorber beam is perfectly elastic-plastic (REFERENCE.md 9): pulled by the
+    rebounding occupant it holds the bucket within its elastic stretch of its set (1.1 mm at the
+    11 kN yield), where a push-only absorber let the bucket climb its tracks ~20 mm above its
+    start; the seat's rebound is then the floor's, the pelvis's off the cushion unchanged."""
+    shipped = simulate(scenario)
+    push_only = simulate(scenario.with_overrides(["elements.seat_ea.tension_yield_n=0.0"]))
+    figures = [drop_figures(filter_channelset(r.channels, 180)) for r in (shipped, push_only)]
+    for result, held in ((shipped, True), (push_only, False)):
+        stroke = result.channels.channels["seat_stroke"]
+        after = stroke[int(np.argmax(stroke)):]
+        assert bool(after.min() > stroke.max() - 0.002) is held, after.min()
+    assert push_only.channels.channels["seat_stroke"].min() < -0.01
+    assert figures[0].seat_rebound_mps < 0.5 < 1.5 < figures[1].seat_rebound_mps
+    assert figures[0].pelvis_rebound_mps == pytest.approx(figures[1].pelvis_rebound_mps, rel=0.05)
+    ea = shipped.raw.element("seat_ea")
+    assert shipped.raw.force[:, ea].min() < 0.0  # it pulls
+    assert shipped.raw.force[:, ea].min() > -1.1 * 11000.0 * 1.12  # short of its yield
+
+
+def _softened(scenario, factors):
+    softened = load_scenario(NAME, scaled_overrides(scenario, factors))
+    result = simulate(softened)
+    return result, drop_figures(filter_channelset(result.channels, 180), lumbar_share(softened))
 
 
 def test_softened_load_paths_reach_the_lumbar_band_with_the_columns_sets_in_theirs(scenario):
-    """README, "What reaching the band takes": the seat pan x0.25 and the flesh's damping x0.5
-    (scripts/articulated_sensitivity.py's last table) bring the lumbar peak into the articulated
-    dummy's band (5.7-7.7 kN) and the order right, with both columns' plastic sets inside the
-    residual bands: the held-out residual does not rule them out. The bucket then climbs its
-    tracks far above its start (a compression-only absorber, no top stop), and the floor's rear
-    is still off its columns at the record's end: its channel reads far less than its set."""
-    softened = load_scenario(NAME, scaled_overrides(
-        scenario, {"elements.seat_pan.stiffness_npm": 0.25, "elements.buttock.damping_nspm": 0.5}))
-    result = simulate(softened)
-    figures = drop_figures(filter_channelset(result.channels, 180), lumbar_share(softened))
+    """README, "What reaching the band takes" (scripts/articulated_sensitivity.py's last two
+    tables): the seat pan x0.5 or x0.25 with the flesh's damping x0.5 brings the lumbar peak
+    into the articulated dummy's band (5.7-7.7 kN) with both columns' plastic sets inside the
+    residual bands, and the order still wrong. Their occupants rebound faster (2.4 and 2.8 m/s
+    against 1.8), so the floor still moves at 600 ms and the sets are read, not the channels.
+    The cushion law's exponent x2, the one value that reaches the band alone, crushes the rear
+    columns past their band: the held-out residual rules it out."""
     bands = {t.key: t for t in PUBLISHED_DROP_TEST}
-    sets = {side: result.raw.end_set(f"subfloor_stroke_{side}") for side in ("front", "rear")}
+
+    def sets(result):
+        return {side: result.raw.end_set(f"subfloor_stroke_{side}") for side in ("front", "rear")}
+
+    for pan in (0.5, 0.25):
+        result, figures = _softened(scenario, {"elements.seat_pan.stiffness_npm": pan,
+                                               "elements.buttock.damping_nspm": 0.5})
+        assert 5.7e3 < figures.lumbar_peak_n < 7.7e3, pan
+        assert not figures.ea_strokes_after_subfloor
+        assert all(bands[f"subfloor_residual_{side}_m"].met_by(crush)
+                   for side, crush in sets(result).items()), (pan, sets(result))
+    result, figures = _softened(scenario, {"contacts.cushion.exponential_b_per_m": 2.0})
     assert 5.7e3 < figures.lumbar_peak_n < 7.7e3
-    assert figures.ea_strokes_after_subfloor
-    assert bands["subfloor_residual_front_m"].met_by(sets["front"])
-    assert bands["subfloor_residual_rear_m"].met_by(sets["rear"])
-    assert result.channels.channels["seat_stroke"][-1] < -0.05  # the bucket 50 mm above its start
-    assert figures.subfloor_residual_rear_m < sets["rear"] - 0.03
+    assert sets(result)["rear"] > bands["subfloor_residual_rear_m"].high
 
 
 def _world(raw, body, point):
@@ -253,19 +281,21 @@ def test_a_nanometre_per_second_at_the_start_moves_no_channel_at_the_shipped_ste
     # no knife edge: a friction that chatters at the step (its regularised damping past the
     # explicit step's bound) turns rounding into percent-size changes of the feet's and the
     # subfloor's forces within milliseconds; a trajectory that is not chaotic moves by about the
-    # perturbation's own size.  Through the impact and the rebound (to 150 ms) no channel moves
-    # by 1e-4 of its peak; later the carriage's bounces on the ground spread it slowly (<1 %)
+    # perturbation's own size.  Through the impact, the rebound and the floor's landing back
+    # on its columns (to 450 ms) no channel moves by 1e-4 of its peak (3e-6 measured); later,
+    # with the floor at rest on its columns, the carriage's small bounces on the ground spread
+    # it slowly (1.0 % of the floor's peak acceleration at 597 ms)
     raw = runs[2]
     moved = _with_start_speed_changed(scenario, 1e-9)
     t = raw.t0 + np.arange(raw.sensors.shape[0]) / raw.fs
-    early = t < 0.15
+    early = t < 0.45
     change = {}
     for k, name in enumerate(raw.model.topology.channels):
         a, b = raw.sensors[:, k], moved.sensors[:, k]
         peak = np.abs(a).max()
         change[name] = (np.abs(a - b)[early].max() / peak, np.abs(a - b).max() / peak)
     assert max(early for early, _ in change.values()) < 1e-4, change
-    assert max(whole for _, whole in change.values()) < 1e-2, change
+    assert max(whole for _, whole in change.values()) < 2e-2, change
 
 
 def test_the_settling_ends_static_before_its_longest(scenario):

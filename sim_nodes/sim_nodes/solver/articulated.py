@@ -117,7 +117,7 @@ ASSUMED = {
 # for the published front residual, 112 mm; the rear residual held out (published 88 mm, band
 # 80-96): `python scripts/calibrate_articulated_seat.py` writes the record
 # (scenarios/drop-3m05-articulated.calibration.json, a test checks it against this value).
-SEAT_X_M = -0.1411
+SEAT_X_M = -0.1452
 SEAT_X_BOUNDS_M = (-0.25, 0.25)  # between the column rows (0.25 m either side of the floor CG)
 SEAT_X_NOTE = ("calibrated: the seat's absorber line behind the floor CG, solved for the front "
                "residual 112 mm (the rear held out; record: drop-3m05-articulated.calibration."
@@ -126,6 +126,22 @@ SEAT_X_NOTE = ("calibrated: the seat's absorber line behind the floor CG, solved
 # the seated dummy settles under the belts' pretension for at most this long (drop-3m05's 0.3 s
 # left its friction joints creeping); the kernel ends the settling where it is static
 SETTLE_S = 1.0
+# The absorber as the study's LS-DYNA model builds it: a perfectly elastic-plastic beam, which
+# yields pulling as it does pushing.  drop-3m05's crush law only pushes: the bucket, unloaded
+# at the end of its stroke, climbed its tracks ~20 mm above its start with the rebounding
+# occupant and fell 92 mm back onto its crushed absorber at ~0.4 s.
+SEAT_EA_TENSION_N = 11000.0
+SEAT_EA_TENSION_NOTE = ("published: the study's absorber beams are perfectly elastic-plastic "
+                        "(REFERENCE.md 9): its 11 kN sizing pulling as pushing, so the bucket "
+                        "stays on its crushed absorber")
+# The record runs until the floor is at rest on its columns (drop_figures.residuals_at_rest:
+# under 10 mm/s over its last 20 ms), where a lab reads the residual strokes: with the absorber
+# holding the bucket, the rebounding occupant lifts the seat and the floor off the columns,
+# and they land again by ~0.55 s.
+DURATION_S = 0.6
+DURATION_NOTE = ("assumed: 600 ms after first ground contact, the floor at rest on its "
+                 "columns where the residual strokes are read (at 300 ms it is still lifted "
+                 "by the rebound)")
 
 
 def _a(key: str) -> float:
@@ -250,7 +266,8 @@ def build(dummy_name: str = DUMMY, seat_x_m: float = SEAT_X_M) -> dict:
     whole = load_dummy(dummy_name)
     d, flesh = _flesh(whole)
     elements = {k: base["elements"][k] for k in RIG_ELEMENTS}
-    elements["seat_ea"] = {**elements["seat_ea"], "from_x_m": seat_x_m}
+    elements["seat_ea"] = {**elements["seat_ea"], "from_x_m": seat_x_m,
+                           "tension_yield_n": SEAT_EA_TENSION_N}
     bodies = {k: base["bodies"][k] for k in RIG_BODIES}
     # the absorber acts at from_x_m ahead of the floor CG (the origin): the pelvis CG above it
     absorber_x = elements["seat_ea"]["from_x_m"] + _a("pelvis_over_absorber")
@@ -389,7 +406,8 @@ def build(dummy_name: str = DUMMY, seat_x_m: float = SEAT_X_M) -> dict:
                            f"shoulder straps)",
             "base": base["base"], "bodies": bodies, "elements": elements, "joints": joints,
             "contacts": contacts, "cables": cables, "sensors": sensors,
-            "record": {**base["record"], "settle_s": SETTLE_S}, "daq": base["daq"]})
+            "record": {**base["record"], "settle_s": SETTLE_S, "duration_s": DURATION_S},
+            "daq": base["daq"]})
 
 
 def _plain(node):
@@ -541,6 +559,8 @@ def _text(data: dict, d: Dummy) -> str:
         if name == "seat_ea":
             block = _with_line(block, "from_x_m", f"    from_x_m: "
                                f"{_flow(data['elements'][name]['from_x_m'])}  # {SEAT_X_NOTE}")
+            block.append(f"    tension_yield_n: {_flow(SEAT_EA_TENSION_N)}  "
+                         f"# {SEAT_EA_TENSION_NOTE}")
         out += block
         for key, value in data["elements"][name].items():
             if key in ("from_x_m", "to_x_m") and name in LEVER_NOTES \
@@ -644,10 +664,12 @@ def _text(data: dict, d: Dummy) -> str:
             out.append(f"    {key}: {_flow(c[key])}  # {lines[key].split('#', 1)[1].strip()}")
     out.append("sensors:")
     out += [f"  {k}: {_flow(v)}" for k, v in data["sensors"].items()]
-    record = _with_line(_block(base_lines, "record"), "settle_s",
+    record = _with_line(_block(base_lines, "record"), "duration_s",
+                        f"  duration_s: {data['record']['duration_s']}  # {DURATION_NOTE}")
+    record = _with_line(record, "settle_s",
                         f"  settle_s: {data['record']['settle_s']}  # assumed: the longest "
                         f"static settling under belt pretension before release; it ends where "
-                        f"the seated dummy is static (the kernel's tolerance), ~0.86 s")
+                        f"the seated dummy is static (the kernel's tolerance), ~0.75 s")
     out += record + _block(base_lines, "daq")
     return HEADER.format(dummy=d.name) + "\n".join(out) + "\n"
 

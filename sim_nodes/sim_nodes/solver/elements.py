@@ -26,7 +26,8 @@ CRUSH_DENSIFICATION_ONSET = 6  # plastic set at which densification / bottoming 
 CRUSH_DENSIFICATION_STIFFNESS = 7  # tangent stiffness of the yield force past the onset, N/m
 CRUSH_FORCE_SCALE = 8  # per-specimen scatter factor on peak and plateau
 CRUSH_PLATEAU_SLOPE = 9  # slight rise of the static plateau with plastic set, N/m
-CRUSH_NPARAM = 10
+CRUSH_TENSION = 10  # static yield force pulling (0: pushes only, as a honeycomb column), N
+CRUSH_NPARAM = 11
 
 # --- QLV foam cushion ---------------------------------------------------------------------------
 QLV_EXP_A = 0  # elastic law A (e^(B δ) − 1), N
@@ -45,9 +46,10 @@ QLV_NPARAM = 10
 def crush_params(stiffness_npm: float, peak_n: float, plateau_n: float, peak_decay_m: float,
                  rate_factor: float, rate_speed_mps: float, densification_onset_m: float,
                  densification_stiffness_npm: float, force_scale: float = 1.0,
-                 plateau_slope_npm: float = 0.0) -> np.ndarray:
+                 plateau_slope_npm: float = 0.0, tension_n: float = 0.0) -> np.ndarray:
     """Parameter vector of a crushable element (see the ``CRUSH_*`` indices)."""
     p = np.empty(CRUSH_NPARAM)
+    p[CRUSH_TENSION] = tension_n
     p[CRUSH_PLATEAU_SLOPE] = plateau_slope_npm
     p[CRUSH_STIFFNESS] = stiffness_npm
     p[CRUSH_PEAK] = peak_n
@@ -132,13 +134,20 @@ def crush_force(delta: float, delta_dot: float, plastic_set: float,
     Elastic with stiffness k on ``delta − plastic_set``; when the elastic trial force exceeds the
     yield force the plastic set grows until ``k (delta − set) = yield(set)``, solved exactly on the
     piecewise-linear yield curve (peak drop, plateau, densification) at the current crush speed.
-    Unloading is elastic and keeps the set; a stretched element (delta below its set) carries no
-    load, because the columns and the absorber only push.
+    Unloading is elastic and keeps the set. Stretched (delta below its set), an element with no
+    tension yield (``CRUSH_TENSION`` 0: a honeycomb column) carries no load; one with a tension
+    yield (an absorber built as an elastic-perfectly-plastic beam) pulls elastically on the same
+    stiffness up to that yield (times the force scale) and then yields, its set drawn back.
     """
     k = p[o + CRUSH_STIFFNESS]
     trial = k * (delta - plastic_set)
     if trial <= 0.0:
-        return 0.0, plastic_set
+        pull = p[o + CRUSH_TENSION] * p[o + CRUSH_FORCE_SCALE]
+        if pull <= 0.0:
+            return 0.0, plastic_set
+        if trial >= -pull:
+            return trial, plastic_set
+        return -pull, delta + pull / k
     if trial <= p[o + CRUSH_FORCE_SCALE] * p[o + CRUSH_PLATEAU]:
         return trial, plastic_set  # below the lowest possible yield force
     new_set = plastic_set

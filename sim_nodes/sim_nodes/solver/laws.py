@@ -410,7 +410,7 @@ def _pack_crush(s: Mapping) -> np.ndarray:
                            s["rate_factor"], s["rate_speed_mps"], onset,
                            s["densification_stiffness_npm"],
                            s["force_scale"] * s["installation_factor"],
-                           s["plateau_rise_n"] / onset)
+                           s["plateau_rise_n"] / onset, s["tension_yield_n"])
 
 
 def _check_crush(s: Mapping) -> str | None:
@@ -503,7 +503,8 @@ _CRUSH_KEYS = {"stiffness_npm": "positive", "peak_n": "positive", "plateau_n": "
                "plateau_rise_n": "nonnegative", "peak_decay_m": "positive",
                "rate_factor": "positive", "rate_speed_mps": "positive",
                "densification_onset_m": "positive", "densification_stiffness_npm": "positive",
-               "force_scale": "positive", "installation_factor": "positive"}
+               "force_scale": "positive", "installation_factor": "positive",
+               "tension_yield_n": "nonnegative"}
 # MAT_057's own names: HU = hysteretic_unloading, SHAPE = unloading_shape (not
 # "shape": a contact names its body-fixed shape so), DAMP = damping, the load curve
 # LCID = curve_stress_pa at equal steps up to curve_strain_max
@@ -539,7 +540,7 @@ LAWS: dict[str, Law] = {
                          optional={"gap_m": 0.0, "exponent": 1.0}),
     "crush": Law(CRUSH, _CRUSH_KEYS, _pack_crush, _check_crush,
                  optional={"force_scale": 1.0, "installation_factor": 1.0,
-                           "plateau_rise_n": 0.0}),
+                           "plateau_rise_n": 0.0, "tension_yield_n": 0.0}),
     "qlv": Law(QLV, {"thickness_m": "positive", "exponential_a_n": "nonnegative",
                      "exponential_b_per_m": "nonnegative", "polynomial_coefficients": "floats",
                      "densification_n": "nonnegative", "strain_cap": "fraction",
