@@ -53,6 +53,22 @@ def test_crush_element_unloads_elastically_keeping_the_plastic_set():
     assert el.crush_force(plastic - 0.001, -1.0, plastic, p) == (0.0, plastic)  # pushes only
 
 
+def test_a_crush_element_with_a_tension_yield_pulls_elastically_then_yields():
+    # an elastic-perfectly-plastic absorber beam: stretched below its set it pulls on the same
+    # stiffness up to its tension yield (times the force scale), then yields, its set drawn back
+    p = el.crush_params(5e6, 7000.0, 5500.0, 0.005, 1.0, 0.5, 0.13, 2e7, force_scale=1.2,
+                        tension_n=5000.0)
+    plastic = 0.040
+    force, kept = el.crush_force(plastic - 0.0005, -1.0, plastic, p)
+    assert (force, kept) == (pytest.approx(-5e6 * 0.0005), plastic)
+    force, drawn = el.crush_force(plastic - 0.010, -1.0, plastic, p)
+    assert force == pytest.approx(-6000.0)  # 5000 N x 1.2
+    assert drawn == pytest.approx(plastic - 0.010 + 6000.0 / 5e6)
+    # back towards the new set: elastic again, on it
+    assert el.crush_force(drawn - 0.0002, 1.0, drawn, p)[0] == pytest.approx(-5e6 * 0.0002)
+    assert el.crush_stored_energy(-6000.0, p) == pytest.approx(0.5 * 6000.0 ** 2 / 5e6)
+
+
 def test_crush_yield_force_peak_plateau_rate_and_densification():
     p = el.crush_params(5e6, 7000.0, 5500.0, 0.005, 1.1, 0.5, 0.13, 2e7)
     assert el.crush_yield_force(0.0, 0.0, p) == pytest.approx(7000.0)  # initiation peak
