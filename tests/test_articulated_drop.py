@@ -140,6 +140,10 @@ def test_the_record_outlasts_the_rebound(scenario):
     floor is lifted off its columns until ~0.55 s)."""
     figures = drop_figures(filter_channelset(simulate(scenario).channels, 180))
     assert figures.residuals_at_rest
+    short = scenario.with_overrides(["record.duration_s=0.3"])
+    lifted = drop_figures(filter_channelset(simulate(short).channels, 180))
+    assert not lifted.residuals_at_rest
+    assert lifted.subfloor_residual_rear_m < figures.subfloor_residual_rear_m - 0.03
 
 
 def test_the_figures_do_not_depend_on_how_long_the_record_runs_past_the_rebound(scenario):
