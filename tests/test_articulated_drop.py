@@ -166,8 +166,8 @@ def test_the_figures_do_not_depend_on_how_long_the_record_runs_past_the_rebound(
 
 def test_the_absorber_holds_the_bucket_on_its_crushed_stroke(scenario):
     """The study's absorber beam is perfectly elastic-plastic (REFERENCE.md 9): pulled by the
-    rebounding occupant it holds the bucket within its elastic stretch of its set (1.1 mm at the
-    11 kN yield), where a push-only absorber let the bucket climb its tracks ~20 mm above its
+    rebounding occupant it holds the bucket within its elastic stretch of its set (1.2 mm at its
+    12.3 kN yield, never reached), where a push-only absorber let the bucket climb its tracks ~20 mm above its
     start; the seat's rebound is then the floor's, the pelvis's off the cushion unchanged."""
     shipped = simulate(scenario)
     push_only = simulate(scenario.with_overrides(["elements.seat_ea.tension_yield_n=0.0"]))
@@ -180,8 +180,9 @@ def test_the_absorber_holds_the_bucket_on_its_crushed_stroke(scenario):
     assert figures[0].seat_rebound_mps < 0.5 < 1.5 < figures[1].seat_rebound_mps
     assert figures[0].pelvis_rebound_mps == pytest.approx(figures[1].pelvis_rebound_mps, rel=0.05)
     ea = shipped.raw.element("seat_ea")
-    assert shipped.raw.force[:, ea].min() < 0.0  # it pulls
-    assert shipped.raw.force[:, ea].min() > -1.1 * 11000.0 * 1.12  # short of its yield
+    pull = (scenario.get("elements.seat_ea.tension_yield_n")
+            * scenario.get("elements.seat_ea.installation_factor"))
+    assert -pull < shipped.raw.force[:, ea].min() < 0.0  # it pulls, short of its yield
 
 
 def _softened(scenario, factors):

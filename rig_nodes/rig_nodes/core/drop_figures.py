@@ -136,6 +136,7 @@ def crushing(stroke: np.ndarray, fs: float, start_m: float = 0.0) -> np.ndarray:
     rate = np.gradient(stroke, 1.0 / fs)
     deepest = (stroke > start_m) & (stroke >= np.maximum.accumulate(stroke)
                                     - CRUSH_DEPTH_TOLERANCE_M)
+    # (a stroke that never rises has no sample above a non-positive fastest rise)
     fastest = max(float(rate[deepest].max()), 0.0) if deepest.any() else 0.0
     return deepest & (rate > STROKING_RATE_FRACTION * fastest)
 
@@ -174,7 +175,6 @@ def drop_figures(chset: ChannelSet, lumbar_share: float | None = None,
     peak_times, _ = find_major_peaks(lumbar, fs, t0=chset.t0)
     stroke = ch["seat_stroke"]
     rate = np.gradient(stroke, 1.0 / fs)
-    # (a seat that never moves up its stroke has no sample above a non-positive peak rate)
     stroking = crushing(stroke, fs)
     plateau = float(np.median(ch["seat_ea_fz"][stroking])) if stroking.any() else 0.0
     crush = ch["subfloor_stroke_front"] + ch["subfloor_stroke_rear"]

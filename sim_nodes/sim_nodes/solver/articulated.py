@@ -559,8 +559,8 @@ def _text(data: dict, d: Dummy) -> str:
         if name == "seat_ea":
             block = _with_line(block, "from_x_m", f"    from_x_m: "
                                f"{_flow(data['elements'][name]['from_x_m'])}  # {SEAT_X_NOTE}")
-            block.append(f"    tension_yield_n: {_flow(SEAT_EA_TENSION_N)}  "
-                         f"# {SEAT_EA_TENSION_NOTE}")
+            tension = data["elements"][name]["tension_yield_n"]
+            block.append(f"    tension_yield_n: {_flow(tension)}  # {SEAT_EA_TENSION_NOTE}")
         out += block
         for key, value in data["elements"][name].items():
             if key in ("from_x_m", "to_x_m") and name in LEVER_NOTES \
