@@ -354,7 +354,7 @@ record:
   substeps: 2                # assumed: 25 kHz solver step
   pretrigger_s: 0.05         # assumed: 50 ms of free fall before the pulse
   duration_s: 0.25           # assumed: 250 ms after the pulse starts
-  settle_s: 1.0              # assumed: the longest static settling under the belt pretension before release; it ends where the seated dummy is static (the kernel's tolerance), ~0.8 s
+  settle_s: 1.0              # assumed: the longest static settling under the belt pretension before release; it ends where the seated dummy is static (the kernel's tolerance), ~0.6 s
 daq:
   enabled: false             # assumed: ideal sensors in the nominal scenario
   seed: 0                    # assumed: default noise seed

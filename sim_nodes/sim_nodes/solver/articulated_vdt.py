@@ -369,12 +369,12 @@ def text(peak_g: int, rigid: bool) -> str:
         sensors["cushion_stroke"] = {"contact": "cushion", "quantity": "stroke"}
     out.add(*(f"  {k}: {_flow(v)}" for k, v in sensors.items()))
     out.copy("record")
-    # the seated dummy's settling: at most 1 s, ended by the kernel where it is static (~0.8 s;
+    # the seated dummy's settling: at most 1 s, ended by the kernel where it is static (~0.6 s;
     # the base's 0.3 s left it moving)
     out.lines[:] = _with_line(out.lines, "settle_s", "  settle_s: 1.0              # assumed: "
                               "the longest static settling under the belt pretension before "
                               "release; it ends where the seated dummy is static (the kernel's "
-                              "tolerance), ~0.8 s")
+                              "tolerance), ~0.6 s")
     out.copy("daq")
     return HEADER.format(base=base) + "\n".join(out.lines) + "\n"
 

@@ -53,23 +53,29 @@ PLANAR_SENSOR = {"joint_force": SENSE_JOINT, "cable_force": SENSE_CABLE,
 N_ENERGY = 6  # kinetic, leapfrog term Σ m h² a²/8, potential, stored, element work, base work
 # an energy balance off by this share of the energy at stake is no solution: an explicit step
 # too long for a stiffness can grow a mode geometrically and stay finite to the record's end
-# (the shipped rigs stay below 6e-4; a run at half the record substeps below 3e-3)
+# (the shipped rigs stay below 3e-3, the articulated drop at its one substep the highest)
 UNSTABLE_ENERGY_ERROR = 0.1
 SETTLE_DAMPING_PER_S = 90.0  # velocity damping of the static settling under belt pretension (~2 x the slowest mode)
 SETTLE_SUBSTEPS = 4  # settling step = SETTLE_SUBSTEPS x the integration step (1-D rigs)
 # a planar rig settles at four times the integration step, on fictitious masses where its
 # penalty joints need them (:func:`_settle_mass`; the frictions' bounds are taken at the
-# settling's step and on those masses)
+# settling's step and on those masses), and at most at SETTLE_STEP_MAX_S: the settling's time
+# is the rig's slowest modes' on those masses, which grow with its step (the drop's seated
+# Hybrid II settled in 0.75 s at 160 µs, 0.91 s at 240 µs, and not within 1 s at 320 µs, to
+# 1e-4 m/s)
 SETTLE_SUBSTEPS_PLANAR = 4
+SETTLE_STEP_MAX_S = 160e-6
 # the largest ω h of any DOF's own stiffness over its settling mass (√(k / m) h, the joints and
 # cables on the body).  Measured on the shipped planar rigs at four times the step: from 0.35 to
 # 0.6 every one settles static in 0.77-1.3 s; at 0.7 the drop's seated Hybrid II does not
 # within 1 s, nor on its real masses at three times the step (its lumbar spine's pitch 1.0 there)
 SETTLE_OMEGA_STEP = 0.5
 # a planar rig's settling ends where it is static (settle_s is then its longest): every body's
-# speed below this (m/s, rad/s; what is left to move, at the slowest modes' ~8/s decay, ~10 µm)
-# and its acceleration below it times the settling's damping rate
-SETTLE_STATIC_SPEED = 1.0e-4
+# speed below this (m/s, rad/s; what is left to move, at the slowest modes' ~8/s decay, ~0.1 mm)
+# and its acceleration below it times the settling's damping rate.  Converged: at 1e-4 the
+# shipped planar rigs take 32-55 % more settling steps, and their lumbar peaks move by 0.009 %
+# at most, their pelvis's accelerations by 0.04 % (tests/test_articulated_drop.py)
+SETTLE_STATIC_SPEED = 1.0e-3
 # near-critical for the seated dummy's slowest modes (the torso's and neck's pitch on their
 # hinges, ~8 rad/s): 90/s overdamps them to a ~0.7/s decay; faster modes decay at 8/s
 SETTLE_DAMPING_PER_S_PLANAR = 16.0
@@ -115,7 +121,8 @@ class Variant:
     levers: np.ndarray  # (E, 2) lower x, upper x of each element's ends, m
     base: np.ndarray  # (10,) pulse: peak specific force, duration, rise, v0, release time,
     #                   shape; a sled's gravity vector (x, z) and direction of travel (x, z)
-    start: np.ndarray  # (5,) start u, start v, held u, hold steps, settling step / step
+    start: np.ndarray  # (6,) start u, start v, held u, hold steps, settling step / step, the
+    #                    speed under which the settling is static (m/s, rad/s)
     settle_steps: int
     pose0: np.ndarray  # (NB, 3) x, z, pitch (rad) of each planar body at time zero
     planar_params: np.ndarray  # (P * planar.N_PP,)
@@ -373,7 +380,7 @@ def _settle_mass(topo: Topology, mass: np.ndarray, planar_params: np.ndarray,
 
 
 def _variant(scenario: Scenario, topo: Topology, gravity: float, step: float, pretrigger: float,
-             settle_s: float) -> tuple[Variant, float]:
+             settle_s: float, settle_speed: float) -> tuple[Variant, float]:
     rig = scenario.rig
     mass = np.empty(topo.translational.size)
     pose0 = np.zeros((topo.planar_slots.shape[0], 3))
@@ -427,21 +434,30 @@ def _variant(scenario: Scenario, topo: Topology, gravity: float, step: float, pr
         start_v = -gravity * since_release
     pretensioned = any(e.law == "belt" and e.params["pretension_n"] > 0 for e in rig.elements) \
         or any(c.pretension_n > 0 for c in rig.cables)
-    settle_factor = SETTLE_SUBSTEPS_PLANAR if topo.planar_slots.shape[0] else SETTLE_SUBSTEPS
+    settle_factor = SETTLE_SUBSTEPS
+    if topo.planar_slots.shape[0]:
+        # exactly four where four steps are within the bound (within the rounding of 4 x step)
+        settle_factor = SETTLE_SUBSTEPS_PLANAR \
+            if SETTLE_SUBSTEPS_PLANAR * step <= SETTLE_STEP_MAX_S * (1.0 + 1e-9) \
+            else SETTLE_STEP_MAX_S / step
     settle_steps = int(round(settle_s / (settle_factor * step))) if pretensioned else 0
     settle_mass = _settle_mass(topo, mass, pp, settle_factor * step) \
         if topo.planar_slots.shape[0] else mass
     return Variant(mass, params, levers, base,
-                   np.array([start_u, start_v, height, hold_steps, settle_factor]),
+                   np.array([start_u, start_v, height, hold_steps, settle_factor,
+                             settle_speed]),
                    settle_steps, pose0, pp, lp, ps, velocity0, settle_mass), height
 
 
-def assemble(scenario: Scenario, substeps: int | None = None) -> ModelArrays:
-    """Kernel arrays of a scenario; ``substeps`` overrides ``record.substeps`` (convergence)."""
-    return assemble_variants([scenario], substeps)
+def assemble(scenario: Scenario, substeps: int | None = None,
+             settle_speed: float = SETTLE_STATIC_SPEED) -> ModelArrays:
+    """Kernel arrays of a scenario; ``substeps`` overrides ``record.substeps`` and
+    ``settle_speed`` the speed under which a planar rig's settling is static (convergence)."""
+    return assemble_variants([scenario], substeps, settle_speed)
 
 
-def assemble_variants(scenarios, substeps: int | None = None) -> ModelArrays:
+def assemble_variants(scenarios, substeps: int | None = None,
+                      settle_speed: float = SETTLE_STATIC_SPEED) -> ModelArrays:
     """Kernel arrays of variants of one rig (same topology and record; any numbers)."""
     scenarios = list(scenarios)
     first = scenarios[0]
@@ -458,7 +474,7 @@ def assemble_variants(scenarios, substeps: int | None = None) -> ModelArrays:
         if topology_key(s) != key:
             raise ValueError("variants must share the rig's topology (bodies, elements, their "
                              "ends and laws, sensors) and the record section")
-        v, h = _variant(s, topo, G0, step, pretrigger, record["settle_s"])
+        v, h = _variant(s, topo, G0, step, pretrigger, record["settle_s"], settle_speed)
         variants.append(v)
         heights.append(h)
     return ModelArrays(topo, tuple(variants), G0, step, n_sub, n_samples, -pretrigger, fs,
@@ -658,8 +674,8 @@ def _integrate(mass, params, bp, start, settle_steps, trans, ends_raw, levers, l
                 moving = False
                 for i in range(n_dof):
                     v[i] = hv[i] + 0.5 * hs * a[i]
-                    if abs(v[i]) > SETTLE_STATIC_SPEED or \
-                            abs(a[i]) > SETTLE_STATIC_SPEED * SETTLE_DAMPING_PER_S_PLANAR:
+                    if abs(v[i]) > start[5] or \
+                            abs(a[i]) > start[5] * SETTLE_DAMPING_PER_S_PLANAR:
                         moving = True
                 if n_p > 0 and not moving:
                     break
@@ -1029,6 +1045,8 @@ def run_model(m: ModelArrays, full: bool = True) -> list[RawResult]:
             for j in range(len(v))]
 
 
-def integrate(scenario: Scenario, substeps: int | None = None, full: bool = True) -> RawResult:
-    """Run the model of ``scenario`` over its record window (no DAQ)."""
-    return run_model(assemble(scenario, substeps), full)[0]
+def integrate(scenario: Scenario, substeps: int | None = None, full: bool = True,
+              settle_speed: float = SETTLE_STATIC_SPEED) -> RawResult:
+    """Run the model of ``scenario`` over its record window (no DAQ); ``substeps`` and
+    ``settle_speed`` as :func:`assemble`'s."""
+    return run_model(assemble(scenario, substeps, settle_speed), full)[0]
