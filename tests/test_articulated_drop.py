@@ -29,9 +29,13 @@ def scenario():
     return load_scenario(NAME)
 
 
+SHIPPED = 1  # the record's substeps (its one step per sample)
+
+
 @pytest.fixture(scope="module")
 def runs(scenario):
-    return {n: integrate(scenario, substeps=n) for n in (2, 4, 8)}
+    assert scenario.get("record.substeps") == SHIPPED
+    return {n: integrate(scenario, substeps=n) for n in (1, 2, 4, 8)}
 
 
 def test_the_shipped_file_is_what_the_builder_makes(scenario):
@@ -48,16 +52,16 @@ def test_the_cell_carries_the_dummys_mass_above_the_lumbar_hinge(scenario):
 def test_nothing_works_in_the_free_fall_after_the_settling(runs):
     # settled under the belts' pretension, the rig falls as one until the ground contact: no
     # hinge, contact or belt does work over the pretrigger
-    raw = runs[2]
+    raw = runs[SHIPPED]
     before = raw.t0 + np.arange(raw.planar_work.shape[0]) / raw.fs < -1e-3
     drift = np.abs(raw.planar_work[before] - raw.planar_work[0]).max(axis=0)
     # a few mJ (of a 3.9 kJ drop): what the settling's damping left moving
     assert drift.max() < 1e-2, dict(zip(raw.model.topology.planar_names, drift, strict=True))
 
 
-@pytest.mark.parametrize("substeps", [4, 8])
+@pytest.mark.parametrize("substeps", [2, 4, 8])
 def test_the_lumbar_peak_and_raw_accelerations_do_not_depend_on_the_step(runs, substeps):
-    reference, other = runs[2], runs[substeps]
+    reference, other = runs[SHIPPED], runs[substeps]
     channels = reference.model.topology.channels
     lumbar = channels.index("lumbar_fz")
     peak = reference.sensors[:, lumbar].max()
@@ -69,15 +73,17 @@ def test_the_lumbar_peak_and_raw_accelerations_do_not_depend_on_the_step(runs, s
 
 
 def test_the_energy_balance_closes_against_every_parts_own_work(runs):
-    errors = [float(np.abs(energy_history(runs[n]).energy_error).max()) for n in (2, 4, 8)]
-    assert errors[0] < 2e-3
-    assert errors[2] < errors[0]  # the integrator's error, shrinking with the step
+    errors = [float(np.abs(energy_history(runs[n]).energy_error).max()) for n in (1, 2, 4, 8)]
+    assert errors[0] < 5e-3  # 2.6e-3 at the shipped step
+    # the integrator's error, shrinking with the step as a second-order scheme's (x4 a halving)
+    assert all(longer > 3.0 * shorter
+               for longer, shorter in zip(errors[:-1], errors[1:], strict=True)), errors
 
 
 def test_each_familys_energy_is_its_members_work_summed(runs):
     # the history's per-family series (the report's energy split, the bag's energy channels)
     # against the elements' and planar parts' own columns, and the families against the total
-    raw = runs[2]
+    raw = runs[SHIPPED]
     topo = raw.model.topology
     history = energy_history(raw)
     columns = [(raw.work[:, k], raw.stored[:, k], f) for k, f in enumerate(topo.element_families)]
@@ -230,7 +236,7 @@ def test_the_flesh_stays_under_the_pelvis_and_carries_the_cushion_to_it(scenario
     # the buttock flesh slides only along the pelvis's vertical, compressed by its spring and
     # damper: the cushion's force reaches the pelvis through it, so it compresses by centimetres
     # when the buttocks bottom the cushion (less than its depth) and dissipates
-    raw = runs[2]
+    raw = runs[SHIPPED]
     topo = raw.model.topology
     guide = next(j for j in scenario.rig.joints if j.name == "flesh_guide")
     assert (guide.lower, guide.upper) == ("pelvis", "flesh")
@@ -251,7 +257,7 @@ def test_the_bucket_strokes_along_its_tracks_which_resist_its_pitch(scenario, ru
     # the bucket rides its tracks on the floor: it strokes along them, stays on them, and
     # pitches with the floor (which pitches as its front and rear columns crush unequally)
     # rather than on its own; the tracks carry nothing along their axis: the absorber does
-    raw = runs[2]
+    raw = runs[SHIPPED]
     topo = raw.model.topology
     track = next(j for j in scenario.rig.joints if j.name == "seat_track")
     assert (track.lower, track.upper, track.axis_deg) == ("floor", "bucket", 90.0)
@@ -282,25 +288,60 @@ def _with_start_speed_changed(scenario, by, substeps=None):
                      full=False)[0]
 
 
-def test_a_nanometre_per_second_at_the_start_moves_no_channel_at_the_shipped_step(scenario, runs):
+# (substeps, end of the window in which no channel may move by 1e-4 of its peak, the bound
+# on the whole record's change)
+NANOMETRE_WINDOWS = [
+    # two substeps: through the impact, the rebound and the floor's landing back on its
+    # columns (to 450 ms; 5e-6 measured); later, with the floor at rest on its columns, the
+    # carriage's small bounces on the ground spread it slowly (6e-4 of a peak at 600 ms)
+    (2, 0.45, 2e-2),
+    # the shipped step: the same growth (e-folding in ~18 ms at either step) starts as the
+    # floor rocks on its front columns, ~0.18 s in at one substep, ~0.35 s at two; through
+    # 300 ms 5e-7 measured, later up to 12 % of a peak (the carriage's bounces on the ground)
+    (SHIPPED, 0.30, 0.25),
+]
+
+
+@pytest.mark.parametrize(("substeps", "window_s", "whole"), NANOMETRE_WINDOWS)
+def test_a_nanometre_per_second_at_the_start_moves_no_channel_through_the_impact(
+        scenario, runs, substeps, window_s, whole):
     # no knife edge: a friction that chatters at the step (its regularised damping past the
     # explicit step's bound) turns rounding into percent-size changes of the feet's and the
     # subfloor's forces within milliseconds; a trajectory that is not chaotic moves by about the
-    # perturbation's own size.  Through the impact, the rebound and the floor's landing back
-    # on its columns (to 450 ms) no channel moves by 1e-4 of its peak (3e-6 measured); later,
-    # with the floor at rest on its columns, the carriage's small bounces on the ground spread
-    # it slowly (1.0 % of the floor's peak acceleration at 597 ms)
-    raw = runs[2]
-    moved = _with_start_speed_changed(scenario, 1e-9)
+    # perturbation's own size
+    raw = runs[substeps]
+    moved = _with_start_speed_changed(scenario, 1e-9, substeps)
     t = raw.t0 + np.arange(raw.sensors.shape[0]) / raw.fs
-    early = t < 0.45
+    early = t < window_s
     change = {}
-    for k, name in enumerate(raw.model.topology.channels):
+    channels = raw.model.topology.channels
+    for k, name in enumerate(channels):
         a, b = raw.sensors[:, k], moved.sensors[:, k]
         peak = np.abs(a).max()
         change[name] = (np.abs(a - b)[early].max() / peak, np.abs(a - b).max() / peak)
     assert max(early for early, _ in change.values()) < 1e-4, change
-    assert max(whole for _, whole in change.values()) < 2e-2, change
+    assert max(late for _, late in change.values()) < whole, change
+    # what a lab reads at rest moves by a fraction of the 0.1 mm it is read to (58 µm at one
+    # substep, 0.3 µm at two)
+    for name in ("subfloor_stroke_front", "subfloor_stroke_rear", "seat_stroke"):
+        k = channels.index(name)
+        assert abs(raw.sensors[-1, k] - moved.sensors[-1, k]) < 1e-4, name
+
+
+def test_the_settling_is_converged_at_its_tolerance(scenario):
+    # the settling's static speed, SETTLE_STATIC_SPEED (1e-3 m/s, rad/s), against ten times
+    # tighter: a third more settling steps for a start that moves nothing the record reads
+    tight = integrate(scenario, settle_speed=1e-4)
+    shipped = integrate(scenario)
+    assert shipped.settling[1] == tight.settling[1] == 1.0
+    assert shipped.settling[0] < 0.8 * tight.settling[0], (shipped.settling, tight.settling)
+    assert np.abs(shipped.displacement[0] - tight.displacement[0]).max() < 1e-3  # m or rad
+    channels = shipped.model.topology.channels
+    for name, rel in (("lumbar_fz", 1e-4), ("pelvis_az", 5e-4), ("chest_az", 5e-4),
+                      ("head_az", 5e-4)):
+        k = channels.index(name)
+        assert np.abs(shipped.sensors[:, k]).max() == pytest.approx(
+            np.abs(tight.sensors[:, k]).max(), rel=rel), name
 
 
 def test_the_settling_ends_static_before_its_longest(scenario):

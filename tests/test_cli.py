@@ -38,13 +38,14 @@ def sim_csv(tmp_path_factory) -> Path:
     return out
 
 
-@pytest.mark.parametrize("name, override, where", [
-    ("drop-3m05", "elements.lumbar.stiffness_npm=1e13", "in the settling"),  # ω h far above 2
-    ("drop-3m05-articulated", "joints.lumbar.stiffness_npm=1e13", "ms: a stiffness")])
+@pytest.mark.parametrize("name, override, where, substeps", [
+    ("drop-3m05", "elements.lumbar.stiffness_npm=1e13", "in the settling", 2),  # ω h far above 2
+    ("drop-3m05-articulated", "joints.lumbar.stiffness_npm=1e13", "ms: a stiffness", 1)])
 def test_a_diverged_run_is_one_line_naming_it_and_writes_nothing(tmp_path, capsys, name,
-                                                                 override, where):
+                                                                 override, where, substeps):
     code, _, err = run(capsys, "simulate", name, "--set", override, "--out", tmp_path / "out")
-    assert_one_line_error(code, err, "the solution diverged", where, "record.substeps 2")
+    assert_one_line_error(code, err, "the solution diverged", where,
+                          f"record.substeps {substeps}")
     assert not (tmp_path / "out").exists()
 
 
@@ -231,7 +232,7 @@ def test_every_user_error_class_is_an_input_error():
 
 
 def test_simulate_says_when_the_settling_ends_still_moving(tmp_path, capsys):
-    # the seated dummy is static after ~0.77 s under the belts' pretension; cut at 0.1 s its
+    # the seated dummy is static after ~0.49 s under the belts' pretension; cut at 0.1 s its
     # record starts from a pose still moving, which the run says (and report.json keeps)
     code, _, err = run(capsys, "simulate", "drop-3m05-articulated", "--format", "csv",
                        "--set", "record.settle_s=0.1", "--out", tmp_path / "short")
@@ -243,4 +244,4 @@ def test_simulate_says_when_the_settling_ends_still_moving(tmp_path, capsys):
                        "--out", tmp_path / "shipped")
     assert code == 0 and "warning" not in err
     report = json.loads((tmp_path / "shipped" / "report.json").read_text())
-    assert report["settling"]["static"] is True and 0.5 < report["settling"]["s"] < 1.0
+    assert report["settling"]["static"] is True and 0.3 < report["settling"]["s"] < 1.0

@@ -10,9 +10,16 @@ from scipy.special import ellipk
 
 from msgs_py.catalogue import G0
 from sim_nodes.solver import load_scenario
-from sim_nodes.solver.model import SETTLE_OMEGA_STEP, SETTLE_SUBSTEPS_PLANAR, assemble, integrate, run_model
+from sim_nodes.solver.model import (
+    SETTLE_OMEGA_STEP,
+    SETTLE_SUBSTEPS_PLANAR,
+    assemble,
+    integrate,
+    run_model,
+)
 from sim_nodes.solver.scenario import hinge_penalty_overrides, list_scenarios, validate_scenario
 
+PLANAR_RIGS = [n for n in list_scenarios() if load_scenario(n).rig.joints]
 RECORD = {"fs_hz": 10000.0, "substeps": 4, "pretrigger_s": 0.0, "duration_s": 1.0}
 DAQ = {"enabled": False, "seed": 0,
        **{q: {"noise_std": 0.0, "offset": 0.0, "bits": 16, "full_scale": 1.0}
@@ -308,7 +315,8 @@ def test_the_settling_finds_the_static_pose_on_masses_raised_for_its_step():
                        "law": "contact", "stiffness_npm": k, "damping_nspm": 1000.0,
                        "gap_m": 0.0, "travel_m": 1.0, "bottoming_stiffness_npm": 0.0}},
                    record={"duration_s": 0.001, "settle_s": 1.0})
-    model = assemble(scenario)
+    # to 1e-5 m/s: static to 1e-7 m (at the shipped 1e-3 m/s, 5 µm short)
+    model = assemble(scenario, settle_speed=1e-5)
     ix, iz, ip = (model.topology.body_x[0], model.topology.body_dof[0],
                   model.topology.body_pitch[0])
     step = model.step_s * SETTLE_SUBSTEPS_PLANAR
@@ -334,8 +342,38 @@ def test_a_penalty_damped_near_critical_settles_on_masses_raised_for_its_dampers
     assert raw.divergence == "" and raw.settling[1] == 1.0, raw.divergence
 
 
-@pytest.mark.parametrize("name", [n for n in list_scenarios()
-                                  if load_scenario(n).rig.joints])
+@pytest.mark.parametrize("name", PLANAR_RIGS)
 def test_every_shipped_planar_rig_settles_static_within_its_settle_s(name):
     raw = integrate(load_scenario(name).with_overrides(["record.duration_s=0.001"]))
     assert raw.settling[1] == 1.0, raw.settling
+
+
+# the channels the step must not move: the lumbar load cell's peak by 2 %, the raw
+# accelerations' by 5 % (the issue's bounds)
+STEP_BOUNDS = {"lumbar_fz": 0.02, "pelvis_az": 0.05, "chest_az": 0.05, "head_az": 0.05}
+
+
+def _peaks(raw) -> dict[str, float]:
+    channels = raw.model.topology.channels
+    return {name: float(np.abs(raw.sensors[:, channels.index(name)]).max())
+            for name in STEP_BOUNDS if name in channels}
+
+
+@pytest.mark.parametrize("name", PLANAR_RIGS)
+def test_every_shipped_planar_rigs_own_step_is_converged(name):
+    # each rig's record.substeps against 8: the step it ships with is one its figures do not
+    # depend on (the articulated drop runs one step per sample, the others two)
+    scenario = load_scenario(name)
+    shipped, fine = _peaks(integrate(scenario)), _peaks(integrate(scenario, substeps=8))
+    assert "lumbar_fz" in shipped
+    for channel, peak in shipped.items():
+        assert peak == pytest.approx(fine[channel], rel=STEP_BOUNDS[channel]), channel
+
+
+def test_the_cert_rig_is_not_converged_at_one_step_per_sample():
+    # why the cert rigs keep two substeps where the articulated drop takes one: at one its
+    # lumbar peak is 17 % over the converged one
+    scenario = load_scenario("cert-27-562-1")
+    assert scenario.get("record.substeps") == 2
+    one, fine = (_peaks(integrate(scenario, substeps=n))["lumbar_fz"] for n in (1, 8))
+    assert one > 1.1 * fine

@@ -117,7 +117,7 @@ ASSUMED = {
 # for the published front residual, 112 mm; the rear residual held out (published 88 mm, band
 # 80-96): `python scripts/calibrate_articulated_seat.py` writes the record
 # (scenarios/drop-3m05-articulated.calibration.json, a test checks it against this value).
-SEAT_X_M = -0.1452
+SEAT_X_M = -0.1450
 SEAT_X_BOUNDS_M = (-0.25, 0.25)  # between the column rows (0.25 m either side of the floor CG)
 SEAT_X_NOTE = ("calibrated: the seat's absorber line behind the floor CG, solved for the front "
                "residual 112 mm (the rear held out; record: drop-3m05-articulated.calibration."
@@ -126,6 +126,12 @@ SEAT_X_NOTE = ("calibrated: the seat's absorber line behind the floor CG, solved
 # the seated dummy settles under the belts' pretension for at most this long (drop-3m05's 0.3 s
 # left its friction joints creeping); the kernel ends the settling where it is static
 SETTLE_S = 1.0
+# One solver step per DAQ sample (80 us): the record converges there as at 2 to 8 substeps
+# (tests/test_articulated_drop.py); the cert rigs do not (their lumbar peak 17 % high at 1) and
+# keep 2
+SUBSTEPS = 1
+SUBSTEPS_NOTE = ("assumed: a 12.5 kHz solver step, one per sample: converged (the lumbar peak "
+                 "within 0.7 %, raw accelerations within 2.5 % of 8 substeps)")
 # The absorber as the study's LS-DYNA model builds it: a perfectly elastic-plastic beam, which
 # yields pulling as it does pushing.  drop-3m05's crush law only pushes: the bucket, unloaded
 # at the end of its stroke, climbed its tracks ~20 mm above its start with the rebounding
@@ -406,7 +412,8 @@ def build(dummy_name: str = DUMMY, seat_x_m: float = SEAT_X_M) -> dict:
                            f"shoulder straps)",
             "base": base["base"], "bodies": bodies, "elements": elements, "joints": joints,
             "contacts": contacts, "cables": cables, "sensors": sensors,
-            "record": {**base["record"], "settle_s": SETTLE_S, "duration_s": DURATION_S},
+            "record": {**base["record"], "settle_s": SETTLE_S, "duration_s": DURATION_S,
+                       "substeps": SUBSTEPS},
             "daq": base["daq"]})
 
 
@@ -666,10 +673,12 @@ def _text(data: dict, d: Dummy) -> str:
     out += [f"  {k}: {_flow(v)}" for k, v in data["sensors"].items()]
     record = _with_line(_block(base_lines, "record"), "duration_s",
                         f"  duration_s: {data['record']['duration_s']}  # {DURATION_NOTE}")
+    record = _with_line(record, "substeps",
+                        f"  substeps: {data['record']['substeps']}  # {SUBSTEPS_NOTE}")
     record = _with_line(record, "settle_s",
                         f"  settle_s: {data['record']['settle_s']}  # assumed: the longest "
                         f"static settling under belt pretension before release; it ends where "
-                        f"the seated dummy is static (the kernel's tolerance), ~0.75 s")
+                        f"the seated dummy is static (the kernel's tolerance), ~0.5 s")
     out += record + _block(base_lines, "daq")
     return HEADER.format(dummy=d.name) + "\n".join(out) + "\n"
 

@@ -96,7 +96,7 @@ record:
   substeps: 2               # assumed: 25 kHz solver step
   pretrigger_s: 0.02        # assumed: 20 ms before the pulse's start
   duration_s: 0.20          # assumed: the 62 ms pulse and the occupant's rebound
-  settle_s: 2.0             # assumed: the longest settling under 1 g and belt pretension; it ends where static, ~1.2 s
+  settle_s: 2.0             # assumed: the longest settling under 1 g and belt pretension; it ends where static, ~0.9 s
 """
 
 
