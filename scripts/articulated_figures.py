@@ -8,7 +8,7 @@ the EA load and the dynamic factor, the energy split by group with the energy er
 parts' own work, the cushion's largest penetration; what loads the lumbar cell at its peak (raw
 channels: the cushion's force and penetration against its travel to the solid stop, the
 pelvis's and the bucket's pitch); then the raw lumbar peak, raw pelvis acceleration and energy
-error at 1, 2, 4 and 8 substeps.
+error at 2, 4 and 8 substeps.
 """
 from __future__ import annotations
 
@@ -71,7 +71,7 @@ def main(argv: list[str]) -> int:
     if "cushion_stroke" in channels:
         print(f"cushion penetration max: {channels['cushion_stroke'].max() * 1e3:.1f} mm")
         mechanism(scenario)
-    for substeps in (1, 2, 4, 8):
+    for substeps in (2, 4, 8):
         raw = integrate(scenario, substeps=substeps)
         names = raw.model.topology.channels
         lumbar = raw.sensors[:, names.index("lumbar_fz")].max()

@@ -38,14 +38,13 @@ def sim_csv(tmp_path_factory) -> Path:
     return out
 
 
-@pytest.mark.parametrize("name, override, where, substeps", [
-    ("drop-3m05", "elements.lumbar.stiffness_npm=1e13", "in the settling", 2),  # ω h far above 2
-    ("drop-3m05-articulated", "joints.lumbar.stiffness_npm=1e13", "ms: a stiffness", 1)])
+@pytest.mark.parametrize("name, override, where", [
+    ("drop-3m05", "elements.lumbar.stiffness_npm=1e13", "in the settling"),  # ω h far above 2
+    ("drop-3m05-articulated", "joints.lumbar.stiffness_npm=1e13", "ms: a stiffness")])
 def test_a_diverged_run_is_one_line_naming_it_and_writes_nothing(tmp_path, capsys, name,
-                                                                 override, where, substeps):
+                                                                 override, where):
     code, _, err = run(capsys, "simulate", name, "--set", override, "--out", tmp_path / "out")
-    assert_one_line_error(code, err, "the solution diverged", where,
-                          f"record.substeps {substeps}")
+    assert_one_line_error(code, err, "the solution diverged", where, "record.substeps 2")
     assert not (tmp_path / "out").exists()
 
 

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from scipy.special import ellipk
 
-from msgs_py.catalogue import G0
+from msgs_py.catalogue import CATALOGUE, G0
 from sim_nodes.solver import load_scenario
 from sim_nodes.solver.model import (
     SETTLE_OMEGA_STEP,
@@ -348,32 +348,41 @@ def test_every_shipped_planar_rig_settles_static_within_its_settle_s(name):
     assert raw.settling[1] == 1.0, raw.settling
 
 
-# the channels the step must not move: the lumbar load cell's peak by 2 %, the raw
-# accelerations' by 5 % (the issue's bounds)
-STEP_BOUNDS = {"lumbar_fz": 0.02, "pelvis_az": 0.05, "chest_az": 0.05, "head_az": 0.05}
+# the step must not move the lumbar load cell's peak by more than 2 %, nor any raw
+# acceleration's by more than 5 % (the issue's bounds)
+LUMBAR_BOUND, ACCELERATION_BOUND = 0.02, 0.05
 
 
-def _peaks(raw) -> dict[str, float]:
-    channels = raw.model.topology.channels
-    return {name: float(np.abs(raw.sensors[:, channels.index(name)]).max())
-            for name in STEP_BOUNDS if name in channels}
+def _step_misses(scenario, substeps: int) -> dict[str, float]:
+    """Each bounded channel's peak at ``substeps`` against 8 substeps', relative, over its
+    bound (above 1: out of it)."""
+    shipped, fine = integrate(scenario, substeps=substeps), integrate(scenario, substeps=8)
+    misses = {}
+    for k, name in enumerate(shipped.model.topology.channels):
+        unit = CATALOGUE[name].unit
+        if name == "lumbar_fz" or unit == "m/s^2":
+            bound = LUMBAR_BOUND if name == "lumbar_fz" else ACCELERATION_BOUND
+            a, b = np.abs(shipped.sensors[:, k]).max(), np.abs(fine.sensors[:, k]).max()
+            misses[name] = abs(a / b - 1.0) / bound
+    return misses
 
 
 @pytest.mark.parametrize("name", PLANAR_RIGS)
 def test_every_shipped_planar_rigs_own_step_is_converged(name):
-    # each rig's record.substeps against 8: the step it ships with is one its figures do not
-    # depend on (the articulated drop runs one step per sample, the others two)
+    # each rig's record.substeps against 8: its figures do not depend on the step it ships with
     scenario = load_scenario(name)
-    shipped, fine = _peaks(integrate(scenario)), _peaks(integrate(scenario, substeps=8))
-    assert "lumbar_fz" in shipped
-    for channel, peak in shipped.items():
-        assert peak == pytest.approx(fine[channel], rel=STEP_BOUNDS[channel]), channel
+    misses = _step_misses(scenario, scenario.get("record.substeps"))
+    assert "lumbar_fz" in misses and len(misses) > 3
+    assert max(misses.values()) < 1.0, misses
 
 
-def test_the_cert_rig_is_not_converged_at_one_step_per_sample():
-    # why the cert rigs keep two substeps where the articulated drop takes one: at one its
-    # lumbar peak is 17 % over the converged one
-    scenario = load_scenario("cert-27-562-1")
+@pytest.mark.parametrize(("name", "channel", "miss"), [
+    ("drop-3m05-articulated", "carriage_az", 1.5),  # 8.4 % off (its occupant within 2.5 %)
+    ("cert-27-562-1", "lumbar_fz", 5.0),  # 17 % off
+])
+def test_one_step_per_sample_is_not_converged(name, channel, miss):
+    # why the articulated rigs keep two substeps (half the record's steps at one): at one a
+    # channel leaves its bound
+    scenario = load_scenario(name)
     assert scenario.get("record.substeps") == 2
-    one, fine = (_peaks(integrate(scenario, substeps=n))["lumbar_fz"] for n in (1, 8))
-    assert one > 1.1 * fine
+    assert _step_misses(scenario, 1)[channel] > miss

@@ -117,7 +117,7 @@ ASSUMED = {
 # for the published front residual, 112 mm; the rear residual held out (published 88 mm, band
 # 80-96): `python scripts/calibrate_articulated_seat.py` writes the record
 # (scenarios/drop-3m05-articulated.calibration.json, a test checks it against this value).
-SEAT_X_M = -0.1450
+SEAT_X_M = -0.1453
 SEAT_X_BOUNDS_M = (-0.25, 0.25)  # between the column rows (0.25 m either side of the floor CG)
 SEAT_X_NOTE = ("calibrated: the seat's absorber line behind the floor CG, solved for the front "
                "residual 112 mm (the rear held out; record: drop-3m05-articulated.calibration."
@@ -126,12 +126,12 @@ SEAT_X_NOTE = ("calibrated: the seat's absorber line behind the floor CG, solved
 # the seated dummy settles under the belts' pretension for at most this long (drop-3m05's 0.3 s
 # left its friction joints creeping); the kernel ends the settling where it is static
 SETTLE_S = 1.0
-# One solver step per DAQ sample (80 us): the record converges there as at 2 to 8 substeps
-# (tests/test_articulated_drop.py); the cert rigs do not (their lumbar peak 17 % high at 1) and
-# keep 2
-SUBSTEPS = 1
-SUBSTEPS_NOTE = ("assumed: a 12.5 kHz solver step, one per sample: converged (the lumbar peak "
-                 "within 0.7 %, raw accelerations within 2.5 % of 8 substeps)")
+# Two solver steps per DAQ sample, as drop-3m05: at one (80 us) the lumbar peak and the
+# occupant's accelerations converge (0.65 % and 2.5 % off 8 substeps) but the carriage's raw
+# acceleration on its 2e8 N/m ground does not (8.4 % off; the issue allows 5 %): a test holds it
+SUBSTEPS = 2
+SUBSTEPS_NOTE = ("assumed: 25 kHz solver step (at 12.5 kHz the carriage's raw acceleration peak "
+                 "is 8 % off 8 substeps')")
 # The absorber as the study's LS-DYNA model builds it: a perfectly elastic-plastic beam, which
 # yields pulling as it does pushing.  drop-3m05's crush law only pushes: the bucket, unloaded
 # at the end of its stroke, climbed its tracks ~20 mm above its start with the rebounding

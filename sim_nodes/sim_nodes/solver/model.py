@@ -53,7 +53,7 @@ PLANAR_SENSOR = {"joint_force": SENSE_JOINT, "cable_force": SENSE_CABLE,
 N_ENERGY = 6  # kinetic, leapfrog term Σ m h² a²/8, potential, stored, element work, base work
 # an energy balance off by this share of the energy at stake is no solution: an explicit step
 # too long for a stiffness can grow a mode geometrically and stay finite to the record's end
-# (the shipped rigs stay below 3e-3, the articulated drop at its one substep the highest)
+# (the shipped rigs stay below 6e-4; a run at half the record substeps below 3e-3)
 UNSTABLE_ENERGY_ERROR = 0.1
 SETTLE_DAMPING_PER_S = 90.0  # velocity damping of the static settling under belt pretension (~2 x the slowest mode)
 SETTLE_SUBSTEPS = 4  # settling step = SETTLE_SUBSTEPS x the integration step (1-D rigs)
