@@ -8,7 +8,8 @@ the EA load and the dynamic factor, the energy split by group with the energy er
 parts' own work, the cushion's largest penetration; what loads the lumbar cell at its peak (raw
 channels: the cushion's force and penetration against its travel to the solid stop, the
 pelvis's and the bucket's pitch); then the raw lumbar peak, raw pelvis acceleration and energy
-error at 2, 4 and 8 substeps.
+error at 1, 2, 4 and 8 substeps, and the raw acceleration channel whose peak is furthest from
+8 substeps' (at 1, the carriage's: why the record keeps 2).
 """
 from __future__ import annotations
 
@@ -17,6 +18,7 @@ import sys
 
 import numpy as np
 
+from msgs_py.catalogue import CATALOGUE
 from rig_nodes.core.cfc import filter_channelset
 from rig_nodes.core.drop_figures import drop_figures, energy_split, lumbar_share
 from sim_nodes.solver import load_scenario, simulate
@@ -71,14 +73,20 @@ def main(argv: list[str]) -> int:
     if "cushion_stroke" in channels:
         print(f"cushion penetration max: {channels['cushion_stroke'].max() * 1e3:.1f} mm")
         mechanism(scenario)
-    for substeps in (2, 4, 8):
-        raw = integrate(scenario, substeps=substeps)
-        names = raw.model.topology.channels
+    runs = {n: integrate(scenario, substeps=n) for n in (1, 2, 4, 8)}
+    names = runs[8].model.topology.channels
+    accelerations = [k for k, n in enumerate(names) if CATALOGUE[n].unit == "m/s^2"]
+    fine = np.abs(runs[8].sensors[:, accelerations]).max(axis=0)
+    for substeps, raw in runs.items():
         lumbar = raw.sensors[:, names.index("lumbar_fz")].max()
         pelvis = np.abs(raw.sensors[:, names.index("pelvis_az")]).max()
         error = np.abs(energy_history(raw).energy_error).max()
+        # the raw acceleration whose peak is furthest from 8 substeps' (the issue allows 5 %)
+        change = np.abs(np.abs(raw.sensors[:, accelerations]).max(axis=0) / fine - 1.0)
+        worst = int(np.argmax(change))
         print(f"substeps {substeps}: lumbar raw {lumbar:.0f} N, pelvis raw {pelvis:.0f} m/s2, "
-              f"energy error {error:.2e}")
+              f"energy error {error:.2e}; furthest raw acceleration from 8 substeps: "
+              f"{names[accelerations[worst]]} {100 * change[worst]:.1f} %")
     return 0
 
 
