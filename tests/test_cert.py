@@ -158,3 +158,21 @@ def test_the_rigid_seat_is_of_the_order_of_the_quasi_static_estimate(cert_runs):
     assert 0.01 < stroke
     for result in cert_runs.values():
         assert np.abs(result.energy.energy_error).max() < 1e-3
+
+
+def test_the_stroking_seats_absorber_holds_the_bucket_on_its_stroke(cert_runs):
+    # elastic-plastic pulling as pushing, as the study builds its absorbers: after its stroke
+    # the bucket comes back at most by the elastic stretch from its largest push to the yield
+    # pulling (2.1 mm; 1.1 measured; push-only, the rebounding occupant drew it 56 mm back up
+    # its tracks by 200 ms), and the pull stays short of the yield
+    scenario = load_scenario(cert.NAME + "-stroking")
+    channels = cert_runs[cert.NAME + "-stroking"].channels.channels
+    stroke, force = channels["seat_stroke"], channels["seat_ea_fz"]
+    deepest = int(np.argmax(stroke))
+    yield_n = scenario.get("elements.seat_ea.tension_yield_n")
+    stiffness = scenario.get("elements.seat_ea.stiffness_npm")
+    assert stroke[deepest] > 0.05
+    assert stroke[deepest:].min() > stroke[deepest] - (force.max() + yield_n) / stiffness
+    assert -yield_n < force.min() < 0.0
+    push_only = simulate(scenario.with_overrides(["elements.seat_ea.tension_yield_n=0.0"]))
+    assert push_only.channels.channels["seat_stroke"][-1] < stroke[deepest] - 0.03

@@ -114,6 +114,7 @@ elements:
     rate_speed_mps: 0.5       # assumed: as drop-3m05's absorber
     densification_onset_m: 0.130  # published: 130 mm available seat stroke
     densification_stiffness_npm: 5.0e+7  # assumed: bottoming by honeycomb compaction
+    tension_yield_n: 10000.0  # published: the study's EA beams are perfectly elastic-plastic (REFERENCE.md 9)
   seat_pan:
     law: spring_damper
     family: seat_pan

@@ -18,7 +18,9 @@ The seat's bucket strokes along the seat's vertical on its tracks (its translati
 the sled).  Two variants:
 ``cert-27-562-1`` (rigid: the absorber locked, its elastic slope only) and
 ``cert-27-562-1-stroking`` (two absorbers of the cited 4.5–5.5 kN class, drop-3m05's absorber
-law).  The sled is the base, and the feet rest on its floor.
+law, elastic-plastic pulling as pushing as the drop seat's: with a push-only absorber the
+rebounding occupant drew the bucket 56 mm back up its tracks by 200 ms).  The sled is the base,
+and the feet rest on its floor.
 
 ``python -m sim_nodes.solver.cert`` writes both files; a test checks that the shipped files are
 what this module builds.
@@ -88,6 +90,7 @@ STROKING = """\
     rate_speed_mps: 0.5       # assumed: as drop-3m05's absorber
     densification_onset_m: 0.130  # published: 130 mm available seat stroke
     densification_stiffness_npm: 5.0e+7  # assumed: bottoming by honeycomb compaction
+    tension_yield_n: 10000.0  # published: the study's EA beams are perfectly elastic-plastic (REFERENCE.md 9)
 """
 
 RECORD = """\
