@@ -12,6 +12,7 @@ from msgs_py.catalogue import CATALOGUE, G0
 from sim_nodes.solver import load_scenario
 from sim_nodes.solver.model import (
     SETTLE_OMEGA_STEP,
+    SETTLE_STEP_MAX_S,
     SETTLE_SUBSTEPS_PLANAR,
     assemble,
     integrate,
@@ -386,8 +387,9 @@ def test_one_step_per_sample_is_not_converged(name, channel, miss):
     scenario = load_scenario(name)
     assert scenario.get("record.substeps") == 2
     assert _step_misses(scenario, 1)[channel] > miss
-    # at one substep the settling still steps at 160 µs (SETTLE_STEP_MAX_S), not four record
+    # at one substep the settling still steps at SETTLE_STEP_MAX_S (160 µs), not four record
     # steps (320 µs, where the drop is not static within its 1 s), and ends static
     short = integrate(scenario.with_overrides(["record.duration_s=0.001"]), substeps=1)
-    assert short.model.variants[0].start[4] * short.model.step_s == pytest.approx(160e-6)
+    assert short.model.variants[0].start[4] * short.model.step_s == pytest.approx(
+        SETTLE_STEP_MAX_S)
     assert short.settling[1] == 1.0
