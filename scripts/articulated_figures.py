@@ -73,20 +73,25 @@ def main(argv: list[str]) -> int:
     if "cushion_stroke" in channels:
         print(f"cushion penetration max: {channels['cushion_stroke'].max() * 1e3:.1f} mm")
         mechanism(scenario)
-    runs = {n: integrate(scenario, substeps=n) for n in (1, 2, 4, 8)}
-    names = runs[8].model.topology.channels
+    # the shipped subcycling at 2, 4 and 8 substeps, and every element at every step at 1 and 2
+    shipped = scenario.get("record.subcycles")
+    runs = {(n, c): integrate(scenario, substeps=n, subcycles=c)
+            for n, c in ((1, 1), (2, 1), (2, shipped), (4, shipped), (8, shipped))}
+    fine_run = runs[8, shipped]
+    names = fine_run.model.topology.channels
     accelerations = [k for k, n in enumerate(names) if CATALOGUE[n].unit == "m/s^2"]
-    fine = np.abs(runs[8].sensors[:, accelerations]).max(axis=0)
-    for substeps, raw in runs.items():
+    fine = np.abs(fine_run.sensors[:, accelerations]).max(axis=0)
+    for (substeps, subcycles), raw in runs.items():
         lumbar = raw.sensors[:, names.index("lumbar_fz")].max()
         pelvis = np.abs(raw.sensors[:, names.index("pelvis_az")]).max()
         error = np.abs(energy_history(raw).energy_error).max()
         # the raw acceleration whose peak is furthest from 8 substeps' (the issue allows 5 %)
         change = np.abs(np.abs(raw.sensors[:, accelerations]).max(axis=0) / fine - 1.0)
         worst = int(np.argmax(change))
-        print(f"substeps {substeps}: lumbar raw {lumbar:.0f} N, pelvis raw {pelvis:.0f} m/s2, "
+        print(f"substeps {substeps}, subcycles {subcycles}: lumbar raw {lumbar:.0f} N, pelvis raw {pelvis:.0f} m/s2, "
               f"energy error {error:.2e}; furthest raw acceleration from 8 substeps: "
-              f"{names[accelerations[worst]]} {100 * change[worst]:.1f} %")
+              f"{names[accelerations[worst]]} {100 * change[worst]:.1f} %; settling "
+              f"{raw.settling_s:.3f} s")
     return 0
 
 

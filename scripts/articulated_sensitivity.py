@@ -105,7 +105,8 @@ def penalty_table(name: str, base, measure, header: str, show) -> None:
                     f = measure(name, [*overrides_for(factor), f"record.substeps={substeps}"])
                 except SolverDivergedError:
                     continue
-                print(show(f"{what} x{factor:g} (substeps {substeps})", f), flush=True)
+                print(show(f"{what} x{factor:g} (substeps {substeps}, subcycles "
+                           f"{base.get('record.subcycles')})", f), flush=True)
                 break
             else:
                 print(f"{what} x{factor:g}: diverges at every substeps of {SUBSTEPS}")

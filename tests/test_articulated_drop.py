@@ -347,9 +347,10 @@ def test_the_settling_ends_static_before_its_longest(scenario):
     assert 1e-5 < early < 1e-3  # m or rad: it was still moving, by less than a millimetre
 
 
-def _lumbar_cfc180(scenario, factor: float, substeps: int) -> float:
+def _lumbar_cfc180(scenario, factor: float, substeps: int, subcycles: int = 2) -> float:
     run = simulate(scenario.with_overrides([*hinge_penalty_overrides(scenario, factor),
-                                            f"record.substeps={substeps}"]))
+                                            f"record.substeps={substeps}",
+                                            f"record.subcycles={subcycles}"]))
     return float(filter_channelset(run.channels, 180).channels["lumbar_fz"].max())
 
 
@@ -364,9 +365,10 @@ def test_the_subfloor_has_crushed_before_the_seat_strokes(scenario):
 
 
 def test_the_lumbar_figure_converges_for_a_rigid_spine(scenario):
-    """Every hinge's penalty x64 and x128 (8 substeps, stable): the figure of a rigid spine,
-    7.8 kN, where the penalty no longer moves it (scripts/articulated_sensitivity.py)."""
-    stiff, stiffer = _lumbar_cfc180(scenario, 64.0, 8), _lumbar_cfc180(scenario, 128.0, 8)
+    """Every hinge's penalty x64 and x128 (8 substeps, every element at every step: stable):
+    the figure of a rigid spine, 7.8 kN, where the penalty no longer moves it
+    (scripts/articulated_sensitivity.py)."""
+    stiff, stiffer = _lumbar_cfc180(scenario, 64.0, 8, 1), _lumbar_cfc180(scenario, 128.0, 8, 1)
     assert stiffer == pytest.approx(stiff, rel=0.01)
     assert 7.0e3 < stiffer < 8.5e3
 

@@ -18,7 +18,7 @@ from sim_nodes.solver.model import (
     integrate,
     run_model,
 )
-from sim_nodes.solver.scenario import hinge_penalty_overrides, list_scenarios, validate_scenario
+from sim_nodes.solver.scenario import ScenarioError, hinge_penalty_overrides, list_scenarios, validate_scenario
 
 PLANAR_RIGS = [n for n in list_scenarios() if load_scenario(n).rig.joints]
 RECORD = {"fs_hz": 10000.0, "substeps": 4, "pretrigger_s": 0.0, "duration_s": 1.0}
@@ -354,10 +354,12 @@ def test_every_shipped_planar_rig_settles_static_within_its_settle_s(name):
 LUMBAR_BOUND, ACCELERATION_BOUND = 0.02, 0.05
 
 
-def _step_misses(scenario, substeps: int) -> dict[str, float]:
-    """Each bounded channel's peak at ``substeps`` against 8 substeps', relative, over its
-    bound (above 1: out of it)."""
-    shipped, fine = integrate(scenario, substeps=substeps), integrate(scenario, substeps=8)
+def _step_misses(scenario, substeps: int, subcycles: int | None = None) -> dict[str, float]:
+    """Each bounded channel's peak at ``substeps`` (and ``subcycles``; default the record's)
+    against 8 substeps' at the record's subcycles, relative, over its bound (above 1: out of
+    it)."""
+    shipped = integrate(scenario, substeps=substeps, subcycles=subcycles)
+    fine = integrate(scenario, substeps=8)
     misses = {}
     for k, name in enumerate(shipped.model.topology.channels):
         unit = CATALOGUE[name].unit
@@ -386,10 +388,46 @@ def test_one_step_per_sample_is_not_converged(name, channel, miss):
     # channel leaves its bound
     scenario = load_scenario(name)
     assert scenario.get("record.substeps") == 2
-    assert _step_misses(scenario, 1)[channel] > miss
+    assert _step_misses(scenario, 1, subcycles=1)[channel] > miss
     # at one substep the settling still steps at SETTLE_STEP_MAX_S (160 µs), not four record
     # steps (320 µs, where the drop is not static within its 1 s), and ends static
-    short = integrate(scenario.with_overrides(["record.duration_s=0.001"]), substeps=1)
+    short = integrate(scenario.with_overrides(["record.duration_s=0.001"]), substeps=1,
+                      subcycles=1)
     assert short.model.variants[0].start[4] * short.model.step_s == pytest.approx(
         SETTLE_STEP_MAX_S)
     assert short.settling[1] == 1.0
+
+
+def test_the_drops_occupant_steps_once_per_sample_on_its_structures_two_steps():
+    # the drop subcycles its 1-D structure (ground, subfloor columns) twice per step of the
+    # occupant and seat (planar elements and the 1-D elements on a planar body)
+    scenario = load_scenario("drop-3m05-articulated")
+    assert (scenario.get("record.substeps"), scenario.get("record.subcycles")) == (2, 2)
+    topology = integrate(scenario.with_overrides(["record.duration_s=0.001"])).model.topology
+    subcycled = dict(zip(topology.element_names, topology.line_subcycled.tolist(), strict=True))
+    assert subcycled == {"ground": 1, "column_fl": 1, "column_fr": 1, "column_rl": 1,
+                         "column_rr": 1, "seat_ea": 0, "seat_pan": 0, "buttock": 0}
+    # the occupant at one step per sample is within the issue's bounds of 8 substeps' (as every
+    # element at one step per sample is, but for the structure: the test above), the carriage
+    # at two steps per sample
+    misses = _step_misses(scenario, 2)
+    assert max(misses.values()) < 0.5, misses
+    assert misses["carriage_az"] == pytest.approx(_step_misses(scenario, 2, 1)["carriage_az"],
+                                                  abs=0.02)
+
+
+@pytest.mark.parametrize("name", ["drop-3m05", "vdt-10g", "honeycomb-block-drop"])
+def test_subcycles_leave_a_rig_without_planar_bodies_bit_identical(name):
+    # every element of a 1-D rig steps at every step whatever record.subcycles says
+    scenario = load_scenario(name)
+    one, two = integrate(scenario), integrate(scenario, subcycles=2)
+    assert np.array_equal(one.sensors, two.sensors)
+    assert np.array_equal(one.energy, two.energy)
+
+
+def test_subcycles_that_do_not_divide_the_substeps_are_refused():
+    with pytest.raises(ScenarioError, match=r"record.subcycles \(3\) must divide "
+                                            r"record.substeps \(2\)"):
+        load_scenario("drop-3m05-articulated", ["record.subcycles=3"])
+    with pytest.raises(ValueError, match="must divide"):
+        integrate(load_scenario("drop-3m05-articulated"), substeps=1)

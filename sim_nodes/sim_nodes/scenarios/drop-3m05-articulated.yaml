@@ -20,79 +20,79 @@ bodies:
     mass_kg: 8.0  # assumed: moving bucket with the backrest
     planar:
       inertia_kgm2: 0.375  # assumed: 8 kg bucket: a 0.45 m pan and a 0.60 m backrest, m (a^2 + b^2) / 12
-      position_m: [-0.1453, 0.12]  # assumed: the bucket's CG over the absorber, the L-shaped bucket's CG: pan frame (~z -0.08) and backrest (centre ~z 0.30) about equal in mass
+      position_m: [-0.1452, 0.12]  # assumed: the bucket's CG over the absorber, the L-shaped bucket's CG: pan frame (~z -0.08) and backrest (centre ~z 0.30) about equal in mass
       pitch_deg: 0.0  # assumed: the seat level at time zero
   pan:
     mass_kg: 2.0  # assumed: seat pan
     planar:
       inertia_kgm2: 0.034  # assumed: 2 kg plate 0.45 m deep, m L^2 / 12
-      position_m: [-0.0353, -0.0862]  # assumed: the pan's centre, its depth from the back line; the pan's CG 10 mm under the cushion's base (a formed plate)
+      position_m: [-0.0352, -0.0862]  # assumed: the pan's centre, its depth from the back line; the pan's CG 10 mm under the cushion's base (a formed plate)
       pitch_deg: 0.0  # assumed: the seat level at time zero
   head:
     mass_kg: 4.296164  # assumed: hybrid3_50th value x 0.9463 (masses scaled to the 74 kg total)
     planar:
       inertia_kgm2: 0.022711  # assumed: hybrid3_50th value x 0.9463 (masses scaled to the 74 kg total)
-      position_m: [-0.1433, 0.735]  # assumed: seated posture: the reference posture with the pelvis over the absorber
+      position_m: [-0.1432, 0.735]  # assumed: seated posture: the reference posture with the pelvis over the absorber
       pitch_deg: 0.0  # assumed: seated posture: the reference posture with the pelvis over the absorber
   neck:
     mass_kg: 1.457289  # assumed: hybrid3_50th value x 0.9463 (masses scaled to the 74 kg total)
     planar:
       inertia_kgm2: 0.001893  # assumed: hybrid3_50th value x 0.9463 (masses scaled to the 74 kg total)
-      position_m: [-0.1653, 0.645]  # assumed: seated posture: the reference posture with the pelvis over the absorber
+      position_m: [-0.1652, 0.645]  # assumed: seated posture: the reference posture with the pelvis over the absorber
       pitch_deg: 0.0  # assumed: seated posture: the reference posture with the pelvis over the absorber
   upper_torso:
     mass_kg: 16.266752  # assumed: hybrid3_50th value x 0.9463 (masses scaled to the 74 kg total)
     planar:
       inertia_kgm2: 0.189258  # assumed: hybrid3_50th value x 0.9463 (masses scaled to the 74 kg total)
-      position_m: [-0.1453, 0.44]  # assumed: seated posture: the reference posture with the pelvis over the absorber
+      position_m: [-0.1452, 0.44]  # assumed: seated posture: the reference posture with the pelvis over the absorber
       pitch_deg: 0.0  # assumed: seated posture: the reference posture with the pelvis over the absorber
   lower_torso:
     mass_kg: 2.838875  # assumed: hybrid3_50th value x 0.9463 (masses scaled to the 74 kg total)
     planar:
       inertia_kgm2: 0.018926  # assumed: hybrid3_50th value x 0.9463 (masses scaled to the 74 kg total)
-      position_m: [-0.1503, 0.27]  # assumed: seated posture: the reference posture with the pelvis over the absorber
+      position_m: [-0.1502, 0.27]  # assumed: seated posture: the reference posture with the pelvis over the absorber
       pitch_deg: 0.0  # assumed: seated posture: the reference posture with the pelvis over the absorber
   lumbar_spine:
     mass_kg: 1.13555  # assumed: hybrid3_50th value x 0.9463 (masses scaled to the 74 kg total)
     planar:
       inertia_kgm2: 0.001136  # assumed: hybrid3_50th value x 0.9463 (masses scaled to the 74 kg total)
-      position_m: [-0.1603, 0.195]  # assumed: seated posture: the reference posture with the pelvis over the absorber
+      position_m: [-0.1602, 0.195]  # assumed: seated posture: the reference posture with the pelvis over the absorber
       pitch_deg: 0.0  # assumed: seated posture: the reference posture with the pelvis over the absorber
   pelvis:
     mass_kg: 15.828133  # assumed: hybrid3_50th value x 0.9463 (masses scaled to the 74 kg total) (less the buttock flesh, a body of its own: CG and inertia by the parallel axis theorem)
     planar:
       inertia_kgm2: 0.155321  # assumed: hybrid3_50th value x 0.9463 (masses scaled to the 74 kg total) (less the buttock flesh, a body of its own: CG and inertia by the parallel axis theorem)
-      position_m: [-0.147195, 0.115054]  # assumed: seated posture: the reference posture with the pelvis over the absorber
+      position_m: [-0.147095, 0.115054]  # assumed: seated posture: the reference posture with the pelvis over the absorber
       pitch_deg: 0.0  # assumed: seated posture: the reference posture with the pelvis over the absorber
   upper_arms:
     mass_kg: 3.785166  # assumed: hybrid3_50th value x 0.9463 (masses scaled to the 74 kg total)
     planar:
       inertia_kgm2: 0.024604  # assumed: hybrid3_50th value x 0.9463 (masses scaled to the 74 kg total)
-      position_m: [-0.1713, 0.393]  # assumed: seated posture: the reference posture with the pelvis over the absorber
+      position_m: [-0.1712, 0.393]  # assumed: seated posture: the reference posture with the pelvis over the absorber
       pitch_deg: 0.0  # assumed: seated posture: the reference posture with the pelvis over the absorber
   forearms:
     mass_kg: 4.31509  # assumed: hybrid3_50th value x 0.9463 (masses scaled to the 74 kg total)
     planar:
       inertia_kgm2: 0.054885  # assumed: hybrid3_50th value x 0.9463 (masses scaled to the 74 kg total)
-      position_m: [-0.00473, 0.192122]  # assumed: seated posture: the reference posture with the pelvis over the absorber; elbows turned until the forearms rest on the thighs
+      position_m: [-0.00463, 0.192122]  # assumed: seated posture: the reference posture with the pelvis over the absorber; elbows turned until the forearms rest on the thighs
       pitch_deg: -14.435488  # assumed: seated posture: the reference posture with the pelvis over the absorber; elbows turned until the forearms rest on the thighs
   thighs:
     mass_kg: 11.336573  # assumed: hybrid3_50th value x 0.9463 (masses scaled to the 74 kg total)
     planar:
       inertia_kgm2: 0.113555  # assumed: hybrid3_50th value x 0.9463 (masses scaled to the 74 kg total)
-      position_m: [0.0697, 0.093]  # assumed: seated posture: the reference posture with the pelvis over the absorber
+      position_m: [0.0698, 0.093]  # assumed: seated posture: the reference posture with the pelvis over the absorber
       pitch_deg: 0.0  # assumed: seated posture: the reference posture with the pelvis over the absorber
   lower_legs:
     mass_kg: 10.740409  # assumed: hybrid3_50th value x 0.9463 (masses scaled to the 74 kg total)
     planar:
       inertia_kgm2: 0.132481  # assumed: hybrid3_50th value x 0.9463 (masses scaled to the 74 kg total)
-      position_m: [0.3097, -0.14]  # assumed: seated posture: the reference posture with the pelvis over the absorber
+      position_m: [0.3098, -0.14]  # assumed: seated posture: the reference posture with the pelvis over the absorber
       pitch_deg: 0.0  # assumed: seated posture: the reference posture with the pelvis over the absorber
   flesh:
     mass_kg: 2.0  # assumed: drop-3m05's buttock flesh body, taken out of the pelvis segment (which includes its flesh)
     planar:
       inertia_kgm2: 0.0109  # assumed: a flat ellipse of flesh, m (a^2 + b^2) / 4
-      position_m: [-0.1303, 0.07]  # assumed: its CG at the buttock ellipse's centre, under the pelvis
+      position_m: [-0.1302, 0.07]  # assumed: its CG at the buttock ellipse's centre, under the pelvis
       pitch_deg: 0.0  # assumed: its CG at the buttock ellipse's centre, under the pelvis
 elements:
   ground:
@@ -175,7 +175,7 @@ elements:
     law: crush
     family: seat_ea
     from: floor
-    from_x_m: -0.1453  # calibrated: the seat's absorber line behind the floor CG, solved for the front residual 112 mm (the rear held out; record: drop-3m05-articulated.calibration.json)
+    from_x_m: -0.1452  # calibrated: the seat's absorber line behind the floor CG, solved for the front residual 112 mm (the rear held out; record: drop-3m05-articulated.calibration.json)
     to: bucket
     stiffness_npm: 1.0e+7     # assumed: absorber elastic slope before stroking
     peak_n: 12100.0           # assumed: initiation peak 1.1 x plateau
@@ -209,7 +209,7 @@ joints:
     type: translational  # assumed: the bucket on its tracks (published layout: translational joints)
     from: floor
     to: bucket
-    from_point_m: [-0.2603, 0.15]  # assumed: the tracks' roller pairs centred 0.15 m above the cushion surface, on the back line
+    from_point_m: [-0.2602, 0.15]  # assumed: the tracks' roller pairs centred 0.15 m above the cushion surface, on the back line
     to_point_m: [-0.115, 0.03]  # assumed: the tracks' roller pairs centred 0.15 m above the cushion surface, on the back line
     axis_deg: 90.0  # assumed: vertical tracks (seat angles not published): the absorber strokes along them
     stiffness_npm: 10000000.0  # assumed: roller-on-rail contact across the tracks: ~1 mm at 10 kN (the absorber's elastic slope)
@@ -422,7 +422,7 @@ contacts:
     stiffness_npm: 100000.0  # assumed: backrest pad and shell under the upper torso
     damping_nspm: 500.0  # assumed: light
   feet:
-    surface: {body: floor, length_m: 0.6, normal_deg: 90.0, point_m: [0.3397, -0.393]}  # published: the dummy file's heel height (floor_z_m) on the floor
+    surface: {body: floor, length_m: 0.6, normal_deg: 90.0, point_m: [0.3398, -0.393]}  # published: the dummy file's heel height (floor_z_m) on the floor
     shape: {angle_deg: 0.0, body: lower_legs, centre_m: [0.03, -0.23], semi_axes_m: [0.13, 0.023], type: ellipse}  # assumed: shoe sole 260 mm long touching the floor at z = -0.393
     law: contact
     family: atd
@@ -460,7 +460,7 @@ cables:
     pretension_n: 50.0  # assumed: straps snugged by hand (~5 kgf)
 sensors:
   carriage_az: {body: carriage}
-  floor_az: {body: floor, x_m: -0.1453}
+  floor_az: {body: floor, x_m: -0.1452}
   seat_pan_az: {body: pan}
   seat_ea_fz: {element: seat_ea, quantity: force}
   seat_stroke: {element: seat_ea, quantity: stroke}
@@ -479,7 +479,8 @@ sensors:
   lap_belt_fz: {cable: lap_belt}
 record:
   fs_hz: 12500.0            # published: DAQ at 12.5 kHz
-  substeps: 2  # assumed: 25 kHz solver step (at 12.5 kHz the carriage's raw acceleration peak is 8 % off 8 substeps')
+  substeps: 2  # assumed: 25 kHz solver step for the structure (carriage, ground, subfloor columns; at 12.5 kHz the carriage's raw acceleration peak is 8 % off 8 substeps')
+  subcycles: 2  # assumed: the occupant and seat step at 12.5 kHz, every second structure step (their peaks within 2.3 % of 8 substeps')
   pretrigger_s: 0.05        # assumed: 50 ms before first ground contact
   duration_s: 0.6  # assumed: 600 ms after first ground contact, the floor at rest on its columns where the residual strokes are read (at 300 ms it is still lifted by the rebound)
   settle_s: 1.0  # assumed: the longest static settling under belt pretension before release; it ends where the seated dummy is static (the kernel's tolerance), ~0.5 s

@@ -117,7 +117,7 @@ ASSUMED = {
 # for the published front residual, 112 mm; the rear residual held out (published 88 mm, band
 # 80-96): `python scripts/calibrate_articulated_seat.py` writes the record
 # (scenarios/drop-3m05-articulated.calibration.json, a test checks it against this value).
-SEAT_X_M = -0.1453
+SEAT_X_M = -0.1452
 SEAT_X_BOUNDS_M = (-0.25, 0.25)  # between the column rows (0.25 m either side of the floor CG)
 SEAT_X_NOTE = ("calibrated: the seat's absorber line behind the floor CG, solved for the front "
                "residual 112 mm (the rear held out; record: drop-3m05-articulated.calibration."
@@ -126,12 +126,19 @@ SEAT_X_NOTE = ("calibrated: the seat's absorber line behind the floor CG, solved
 # the seated dummy settles under the belts' pretension for at most this long (drop-3m05's 0.3 s
 # left its friction joints creeping); the kernel ends the settling where it is static
 SETTLE_S = 1.0
-# Two solver steps per DAQ sample, as drop-3m05: at one (80 us) the lumbar peak and the
-# occupant's accelerations converge (0.65 % and 2.5 % off 8 substeps) but the carriage's raw
-# acceleration on its 2e8 N/m ground does not (8.4 % off; the issue allows 5 %): a test holds it
+# Two solver steps per DAQ sample, as drop-3m05, for the rig's 1-D structure: at one (80 us)
+# the carriage's raw acceleration on its 2e8 N/m ground is 8.4 % off 8 substeps' (the issue
+# allows 5 %).  The occupant and the seat (the planar elements and the 1-D elements on a planar
+# body) converge at one step per sample (lumbar 0.7 %, pelvis 2.3 % off 8 substeps at one
+# subcycle), so they step once per sample (r-RESPA subcycling, record.subcycles): the run
+# evaluates the dummy 8126 times instead of 16 252.  Tests hold both
 SUBSTEPS = 2
-SUBSTEPS_NOTE = ("assumed: 25 kHz solver step (at 12.5 kHz the carriage's raw acceleration peak "
-                 "is 8 % off 8 substeps')")
+SUBSTEPS_NOTE = ("assumed: 25 kHz solver step for the structure (carriage, ground, subfloor "
+                 "columns; at 12.5 kHz the carriage's raw acceleration peak is 8 % off 8 "
+                 "substeps')")
+SUBCYCLES = 2
+SUBCYCLES_NOTE = ("assumed: the occupant and seat step at 12.5 kHz, every second structure "
+                  "step (their peaks within 2.3 % of 8 substeps')")
 # The absorber as the study's LS-DYNA model builds it: a perfectly elastic-plastic beam, which
 # yields pulling as it does pushing.  drop-3m05's crush law only pushes: the bucket, unloaded
 # at the end of its stroke, climbed its tracks ~20 mm above its start with the rebounding
@@ -413,7 +420,7 @@ def build(dummy_name: str = DUMMY, seat_x_m: float = SEAT_X_M) -> dict:
             "base": base["base"], "bodies": bodies, "elements": elements, "joints": joints,
             "contacts": contacts, "cables": cables, "sensors": sensors,
             "record": {**base["record"], "settle_s": SETTLE_S, "duration_s": DURATION_S,
-                       "substeps": SUBSTEPS},
+                       "substeps": SUBSTEPS, "subcycles": SUBCYCLES},
             "daq": base["daq"]})
 
 
@@ -675,6 +682,8 @@ def _text(data: dict, d: Dummy) -> str:
                         f"  duration_s: {data['record']['duration_s']}  # {DURATION_NOTE}")
     record = _with_line(record, "substeps",
                         f"  substeps: {data['record']['substeps']}  # {SUBSTEPS_NOTE}")
+    record.insert(record.index(f"  substeps: {data['record']['substeps']}  # {SUBSTEPS_NOTE}") + 1,
+                  f"  subcycles: {data['record']['subcycles']}  # {SUBCYCLES_NOTE}")
     record = _with_line(record, "settle_s",
                         f"  settle_s: {data['record']['settle_s']}  # assumed: the longest "
                         f"static settling under belt pretension before release; it ends where "

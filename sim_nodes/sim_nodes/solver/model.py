@@ -19,7 +19,12 @@ Integrator: kick-drift-kick leapfrog at ``1 / (fs · substeps)``, exact for the 
 zero falls on a step), second order elsewhere; element forces use positions at the step's end
 and rates at mid-step.  Element work is accumulated by the trapezoid rule, which makes the
 discrete energy balance exact up to the leapfrog's kinetic-energy term ``Σ m h² a² / 8``
-(reported apart: :mod:`energy`).
+(reported apart: :mod:`energy`).  With ``record.subcycles`` n > 1 (r-RESPA multiple time
+stepping, Tuckerman, Berne & Martyna 1992): the planar elements and the 1-D elements on a planar
+body step at ``n`` times the step, their forces kicking half of it before and after the ``n``
+leapfrog steps of the rest (the rig's 1-D structure and the field), at the positions of its end
+and the mean rates over it; still explicit, fixed-step and second order (its energy error
+shrinks ×4 per halving).  A rig with neither steps every element every step.
 
 Variants: :func:`run_kernel` integrates ``V`` parameter sets of one rig (same bodies, elements
 and sensors; any numbers), a batch on a few threads at once; a single run is the case ``V = 1``
@@ -95,6 +100,9 @@ class Topology:
     body_dof: np.ndarray  # (n_body,) z DOF of each body
     body_pitch: np.ndarray  # (n_body,) pitch DOF or -1
     law: np.ndarray  # (E,)
+    # (E,) 1 where the element steps every step (subcycled: the 1-D structure, both ends off the
+    # planar bodies), 0 where with the planar elements (record.subcycles)
+    line_subcycled: np.ndarray
     ends: np.ndarray  # (E, 4) int: lower z DOF, lower pitch DOF, upper z, upper pitch (-1: none; z -1: base)
     sensor_kind: np.ndarray  # (K,)
     sensor_index: np.ndarray  # (K, 2) int: z DOF / element, pitch DOF
@@ -139,6 +147,7 @@ class ModelArrays:
     gravity: float
     step_s: float
     substeps: int
+    subcycles: int  # 1-D elements' steps per planar elements' step (record.subcycles)
     n_samples: int
     t0: float
     fs: float
@@ -195,6 +204,9 @@ def _topology(scenario: Scenario) -> Topology:
     ends = np.array([[*end(e.lower), *end(e.upper)] for e in rig.elements],
                     dtype=np.int64).reshape(-1, 4)
     law = np.array([laws.LAWS[e.law].id for e in rig.elements], dtype=np.int64)
+    on_planar = {b.name for b in rig.bodies if b.planar is not None}
+    subcycled = np.array([e.lower not in on_planar and e.upper not in on_planar
+                          for e in rig.elements], dtype=np.int64)
     names = [e.name for e in rig.elements]
     parts = _planar_parts(rig)
     part_names = [p.name for p in parts]
@@ -235,7 +247,7 @@ def _topology(scenario: Scenario) -> Topology:
                     tuple(e.law for e in rig.elements), tuple(e.family for e in rig.elements),
                     tuple(s.channel for s in rig.sensors), np.array(translational),
                     np.array(body_dof, dtype=np.int64), np.array(body_pitch, dtype=np.int64),
-                    law, ends, np.array(s_kinds, dtype=np.int64),
+                    law, subcycled, ends, np.array(s_kinds, dtype=np.int64),
                     np.array(idx, dtype=np.int64).reshape(-1, 2), np.array(xs, dtype=np.float64),
                     MOTIONS[rig.motion],
                     np.array(body_x, dtype=np.int64), slots, planar_kind, planar_body,
@@ -380,7 +392,7 @@ def _settle_mass(topo: Topology, mass: np.ndarray, planar_params: np.ndarray,
 
 
 def _variant(scenario: Scenario, topo: Topology, gravity: float, step: float, pretrigger: float,
-             settle_s: float, settle_speed: float) -> tuple[Variant, float]:
+             settle_s: float, settle_speed: float, subcycles: int = 1) -> tuple[Variant, float]:
     rig = scenario.rig
     mass = np.empty(topo.translational.size)
     pose0 = np.zeros((topo.planar_slots.shape[0], 3))
@@ -427,9 +439,12 @@ def _variant(scenario: Scenario, topo: Topology, gravity: float, step: float, pr
         start_v = -(impact_speed(height, gravity) - gravity * pretrigger)
     else:
         # released inside the record: held still until the first step after release, started
-        # there on the analytic fall so that time zero still falls exactly on a step
-        hold_steps = int(math.ceil((pretrigger - fall_time) / step - 1e-9))
-        since_release = hold_steps * step - (pretrigger - fall_time)
+        # there on the analytic fall so that time zero still falls exactly on a step (a
+        # planar elements' step: :func:`_integrate` holds whole ones)
+        planar_step = step * subcycles
+        hold_steps = int(math.ceil((pretrigger - fall_time) / planar_step - 1e-9))
+        since_release = hold_steps * planar_step - (pretrigger - fall_time)
+        hold_steps *= subcycles
         start_u = height - 0.5 * gravity * since_release ** 2
         start_v = -gravity * since_release
     pretensioned = any(e.law == "belt" and e.params["pretension_n"] > 0 for e in rig.elements) \
@@ -450,20 +465,28 @@ def _variant(scenario: Scenario, topo: Topology, gravity: float, step: float, pr
 
 
 def assemble(scenario: Scenario, substeps: int | None = None,
-             settle_speed: float = SETTLE_STATIC_SPEED) -> ModelArrays:
-    """Kernel arrays of a scenario; ``substeps`` overrides ``record.substeps`` and
-    ``settle_speed`` the speed under which a planar rig's settling is static (convergence)."""
-    return assemble_variants([scenario], substeps, settle_speed)
+             settle_speed: float = SETTLE_STATIC_SPEED,
+             subcycles: int | None = None) -> ModelArrays:
+    """Kernel arrays of a scenario; ``substeps`` overrides ``record.substeps``, ``subcycles``
+    ``record.subcycles`` and ``settle_speed`` the speed under which a planar rig's settling is
+    static (convergence)."""
+    return assemble_variants([scenario], substeps, settle_speed, subcycles)
 
 
 def assemble_variants(scenarios, substeps: int | None = None,
-                      settle_speed: float = SETTLE_STATIC_SPEED) -> ModelArrays:
+                      settle_speed: float = SETTLE_STATIC_SPEED,
+                      subcycles: int | None = None) -> ModelArrays:
     """Kernel arrays of variants of one rig (same topology and record; any numbers)."""
     scenarios = list(scenarios)
     first = scenarios[0]
     topo = _topology(first)
     record = first.get("record")
     n_sub = int(substeps if substeps is not None else record["substeps"])
+    n_cycle = int(subcycles if subcycles is not None else record["subcycles"])
+    if n_cycle < 1 or n_sub % n_cycle:
+        raise ValueError(f"record.subcycles ({n_cycle}) must divide record.substeps ({n_sub})")
+    if not (topo.planar_kind.size or (topo.line_subcycled == 0).any()):
+        n_cycle = 1  # nothing steps apart from the rest
     fs = record["fs_hz"]
     step = 1.0 / (fs * n_sub)
     n_samples = int(round((record["pretrigger_s"] + record["duration_s"]) * fs)) + 1
@@ -474,10 +497,11 @@ def assemble_variants(scenarios, substeps: int | None = None,
         if topology_key(s) != key:
             raise ValueError("variants must share the rig's topology (bodies, elements, their "
                              "ends and laws, sensors) and the record section")
-        v, h = _variant(s, topo, G0, step, pretrigger, record["settle_s"], settle_speed)
+        v, h = _variant(s, topo, G0, step, pretrigger, record["settle_s"], settle_speed,
+                        n_cycle)
         variants.append(v)
         heights.append(h)
-    return ModelArrays(topo, tuple(variants), G0, step, n_sub, n_samples, -pretrigger, fs,
+    return ModelArrays(topo, tuple(variants), G0, step, n_sub, n_cycle, n_samples, -pretrigger, fs,
                        tuple(heights))
 
 
@@ -543,24 +567,18 @@ def base_motion(kind, bp, t, gravity):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _forces(x, hx, ends, levers, law, params, state, aux, d, f, acc, weights, g, n_el, n_dof,
-            work, dbu, pk, pw, settling, h, book, gx=0.0):
-    """Element forces and body accelerations (``g``: the field down the rig's z, ``gx``: along
-    its x, on the planar bodies); ``weights``: the inverse masses on the extended state vector
-    (zero at the base and the zero slot, which the planar frictions' slips read) and the
-    field's weight on each z and x DOF (1, 0 for a pitch, and the real mass over the
-    settling's where the settling's differs); adds each
-    element's trapezoid work to ``work``
-    (when given one) and returns the work the base did over the step (it moved by ``dbu``).
-    ``x``/``hx``/``acc`` are extended state vectors: slot ``n_dof`` holds the base, slot
-    ``n_dof + 1`` stays 0 (the pitch of a body that does not pitch), so every element end is
-    ``x[z] + lever·x[p]`` without branches.  ``book``: the planar elements book their work (a
-    step of the record; not the settling nor the start state)."""
-    inv, z_field, x_field = weights
+def _line_forces(x, hx, ends, levers, law, params, state, aux, d, f, acc, n_el, n_dof, work,
+                 dbu, cycled, which):
+    """The 1-D elements' forces into ``acc`` (zeroed first; extended state vectors, before the
+    division by the masses): every element, or (``which`` 1 / 0) those ``cycled`` marks 1 / 0;
+    each one's trapezoid work added to ``work`` (when given one); returns the work the base did
+    over the step (it moved by ``dbu``)."""
     for i in range(n_dof + 2):
         acc[i] = 0.0
     base_work = 0.0
     for e in range(n_el):
+        if which >= 0 and cycled[e] != which:
+            continue
         lo_z, lo_p, hi_z, hi_p = ends[e, 0], ends[e, 1], ends[e, 2], ends[e, 3]
         xl, xu = levers[e, 0], levers[e, 1]
         delta = x[lo_z] + xl * x[lo_p] - x[hi_z] - xu * x[hi_p]
@@ -580,16 +598,42 @@ def _forces(x, hx, ends, levers, law, params, state, aux, d, f, acc, weights, g,
         acc[lo_p] -= xl * force
         acc[hi_z] += force
         acc[hi_p] += xu * force
-    # the planar elements: ``pk`` their topology, ``pw`` the variant's numbers and scratch
-    base_work += planar.planar_forces(x, hx, pk[0], pw[0], pk[1], pk[2], pk[3], pw[1], pw[2],
-                                      pw[3], pw[4], pw[5], pw[6], pw[7], pw[8], acc, book,
-                                      settling, dbu, h, inv)
+    return base_work
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _accelerations(acc, weights, g, gx, n_dof, slots):
+    """Forces ``acc`` to accelerations in place, with the field: ``g`` down the rig's z, ``gx``
+    along its x on the planar bodies (``weights``: :func:`_forces`')."""
+    inv, z_field, x_field = weights
     for i in range(n_dof):
         acc[i] = acc[i] * inv[i] - g * z_field[i]
     if gx != 0.0:  # a sled's field across the rig's z
-        for b in range(pk[0].shape[0] - 1):
-            if pk[0][b, 0] < n_dof:
-                acc[pk[0][b, 0]] += gx * x_field[pk[0][b, 0]]
+        for b in range(slots.shape[0] - 1):
+            if slots[b, 0] < n_dof:
+                acc[slots[b, 0]] += gx * x_field[slots[b, 0]]
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _forces(x, hx, ends, levers, law, params, state, aux, d, f, acc, weights, g, n_el, n_dof,
+            work, dbu, pk, pw, settling, h, book, cycled, gx=0.0):
+    """Element forces and body accelerations (``g``: the field down the rig's z, ``gx``: along
+    its x, on the planar bodies); ``weights``: the inverse masses on the extended state vector
+    (zero at the base and the zero slot, which the planar frictions' slips read) and the
+    field's weight on each z and x DOF (1, 0 for a pitch, and the real mass over the
+    settling's where the settling's differs); adds each element's trapezoid work to ``work``
+    (when given one) and returns the work the base did over the step (it moved by ``dbu``).
+    ``x``/``hx``/``acc`` are extended state vectors: slot ``n_dof`` holds the base, slot
+    ``n_dof + 1`` stays 0 (the pitch of a body that does not pitch), so every element end is
+    ``x[z] + lever·x[p]`` without branches.  ``book``: the planar elements book their work (a
+    step of the record; not the settling nor the start state)."""
+    base_work = _line_forces(x, hx, ends, levers, law, params, state, aux, d, f, acc, n_el,
+                             n_dof, work, dbu, cycled, -1)
+    # the planar elements: ``pk`` their topology, ``pw`` the variant's numbers and scratch
+    base_work += planar.planar_forces(x, hx, pk[0], pw[0], pk[1], pk[2], pk[3], pw[1], pw[2],
+                                      pw[3], pw[4], pw[5], pw[6], pw[7], pw[8], acc, book,
+                                      settling, dbu, h, weights[0])
+    _accelerations(acc, weights, g, gx, n_dof, pk[0])
     return base_work
 
 
@@ -626,11 +670,13 @@ def _planar_sensor(kind, k, s_index, s_point, slots, geo, pout, a, v, held, fx_f
 # run (11 -> 4.4 ms per drop-3m05).  So this function allocates nothing: its caller owns every
 # array (scratch included) for the whole call.
 @njit(cache=True, error_model="numpy", _nrt=False)
-def _integrate(mass, params, bp, start, settle_steps, trans, ends_raw, levers, law, s_kind, s_index,
-               s_x, motion, gravity, h, substeps, n_samples, t0, full, out_sense, out_energy,
+def _integrate(mass, params, bp, start, settle_steps, trans, ends_raw, levers, law, cycled,
+               s_kind, s_index,
+               s_x, motion, gravity, h, substeps, subcycles, n_samples, t0, full, out_sense,
+               out_energy,
                out_u, out_v, out_a, out_d, out_f, out_w, out_st, out_state, out_pw, out_pst,
                out_settle, weights, settle_weights, state, aux, d, f, work, no_work, stored0, u, v,
-               a, hv, ends, pk, pw):
+               a, hv, slow, hm, a_total, ends, pk, pw):
     n_dof = mass.size
     n_el = law.size
     slots, pkind, pbody, plaw, s_point = pk
@@ -668,7 +714,8 @@ def _integrate(mass, params, bp, start, settle_steps, trans, ends_raw, levers, l
                     hv[i] = (v[i] + 0.5 * hs * a[i]) * keep
                     u[i] += hs * hv[i]
             _forces(u, hv, ends, levers, law, params, state, aux, d, f, a, settle_weights,
-                    settle_g, n_el, n_dof, no_work, 0.0, pk, pw, True, hs, False, settle_gx)
+                    settle_g, n_el, n_dof, no_work, 0.0, pk, pw, True, hs, False, cycled,
+                    settle_gx)
             if it > 0:
                 taken = it
                 moving = False
@@ -694,9 +741,18 @@ def _integrate(mass, params, bp, start, settle_steps, trans, ends_raw, levers, l
                                                  pw[1][e * planar.N_PP + planar.K_T0],
                                                  -pw[1][e * planar.N_PP + planar.K_SLACK])
             pwork[e] = pout[e, 3]
+    # the planar elements, and the 1-D elements on a planar body, step every ``subcycles`` steps
+    # of the rest (``hp``); a rig without either steps every element every step
+    hp = h * subcycles
+    split = n_p > 0
     for e in range(n_el):
-        laws.law_aux(law[e], params, e * laws.N_PARAM, h, aux, e * laws.N_AUX)
-    planar.step_coefficients(pkind, plaw, pbody, slots, pw[1], lp, h, weights[0], laux)
+        if cycled[e] == 0:
+            split = True
+    subcycled = 1 if split else -1
+    for e in range(n_el):
+        laws.law_aux(law[e], params, e * laws.N_PARAM, hp if split and cycled[e] == 0 else h,
+                     aux, e * laws.N_AUX)
+    planar.step_coefficients(pkind, plaw, pbody, slots, pw[1], lp, hp, weights[0], laux)
     start_u, start_v, held_u, hold_steps = start[0], start[1], start[2], int(start[3])
     for i in range(n_dof):
         if trans[i] > 0.0:
@@ -714,41 +770,80 @@ def _integrate(mass, params, bp, start, settle_steps, trans, ends_raw, levers, l
     pot_z, pot_x = (-bp[7], -bp[6]) if motion == SLED else (gravity, 0.0)
     base_work = 0.0
     step = 0
+    # the bodies' accelerations at a sample: the 1-D elements' and the field's (``a``) and the
+    # planar elements' (``slow``), summed (``a`` alone on a rig without planar elements)
+    a_out = a if not split else a_total
     for s in range(n_samples):
-        # sample 0: the forces of the start state (non-zero only under pretension), no step
-        for _ in range(substeps if s > 0 else 1):
-            dbu = 0.0
+        # sample 0: the forces of the start state (non-zero only under pretension), no step.
+        # Then r-RESPA (multiple time stepping): the planar elements' forces kick half a
+        # planar step, the 1-D elements and the field take ``subcycles`` leapfrog steps, the
+        # planar elements' forces at the end kick the other half.  At one subcycle the
+        # kick-drift-kick leapfrog of every force
+        for _ in range(substeps // subcycles if s > 0 else 1):
+            dbu_planar = 0.0
             if s > 0:
-                step += 1
-                if step <= hold_steps:
+                if step + subcycles <= hold_steps:
+                    step += subcycles
                     continue
-                t = t0 + step * h
-                bu_old = bu
-                if motion != FIXED:
-                    bu, bv, ba, bsf = base_motion(motion, bp, t, gravity)
-                    u[n_dof] = bu
-                    hv[n_dof] = base_motion(motion, bp, t - 0.5 * h, gravity)[1]
+                bu_planar = bu
                 for i in range(n_dof):
-                    hv[i] = v[i] + 0.5 * h * a[i]
-                    u[i] += h * hv[i]
-                fx, fz = body_field(motion, bp, t, gravity)
-                dbu = bu - bu_old
+                    v[i] += 0.5 * hp * slow[i]
+                for i in range(n_dof + 1):
+                    hm[i] = 0.0
+                for _ in range(subcycles):
+                    step += 1
+                    t = t0 + step * h
+                    bu_old = bu
+                    if motion != FIXED:
+                        bu, bv, ba, bsf = base_motion(motion, bp, t, gravity)
+                        u[n_dof] = bu
+                        hv[n_dof] = base_motion(motion, bp, t - 0.5 * h, gravity)[1]
+                    for i in range(n_dof):
+                        hv[i] = v[i] + 0.5 * h * a[i]
+                        u[i] += h * hv[i]
+                    fx, fz = body_field(motion, bp, t, gravity)
+                    base_work += _line_forces(u, hv, ends, levers, law, params, state, aux, d,
+                                              f, a, n_el, n_dof, work, bu - bu_old, cycled,
+                                              subcycled)
+                    _accelerations(a, weights, -fz, fx, n_dof, slots)
+                    if motion == SLED:  # the pulse's inertial load, trapezoid over the step
+                        load = 0.5 * h * (sled_deceleration(bp, t - h) + sled_deceleration(bp, t))
+                        for i in range(n_dof):
+                            base_work += load * bp[9] * mass[i] * hv[i] * trans[i]
+                        for b in range(slots.shape[0] - 1):
+                            if slots[b, 0] < n_dof:
+                                base_work += load * bp[8] * mass[slots[b, 0]] * hv[slots[b, 0]]
+                    for i in range(n_dof):
+                        v[i] = hv[i] + 0.5 * h * a[i]
+                    for i in range(n_dof + 1):
+                        hm[i] += hv[i]
+                # the planar elements' rates: the mean over their step (its displacement / hp)
+                for i in range(n_dof + 1):
+                    hm[i] /= subcycles
+                dbu_planar = bu - bu_planar
             else:
                 for i in range(n_dof + 2):
                     hv[i] = v[i]
-            base_work += _forces(u, hv, ends, levers, law, params, state, aux, d, f, a,
-                                 weights, -fz, n_el, n_dof, work if s > 0 else no_work, dbu,
-                                 pk, pw, False, h, s > 0, fx)
-            if s > 0:
-                if motion == SLED:  # the pulse's inertial load, trapezoid over the step
-                    load = 0.5 * h * (sled_deceleration(bp, t - h) + sled_deceleration(bp, t))
-                    for i in range(n_dof):
-                        base_work += load * bp[9] * mass[i] * hv[i] * trans[i]
-                    for b in range(slots.shape[0] - 1):
-                        if slots[b, 0] < n_dof:
-                            base_work += load * bp[8] * mass[slots[b, 0]] * hv[slots[b, 0]]
+                    hm[i] = v[i]
+                base_work += _line_forces(u, hv, ends, levers, law, params, state, aux, d, f,
+                                          a, n_el, n_dof, no_work, 0.0, cycled, subcycled)
+                _accelerations(a, weights, -fz, fx, n_dof, slots)
+            if split:
+                base_work += _line_forces(u, hm, ends, levers, law, params, state, aux, d, f,
+                                          slow, n_el, n_dof, work if s > 0 else no_work,
+                                          dbu_planar, cycled, 0)
+            # (every planar body's row also without planar elements: its accelerometers read it)
+            base_work += planar.planar_forces(u, hm, slots, pw[0], pkind, pbody, plaw, pw[1], lp,
+                                              pw[3], laux, geo, ps, pout, pwork, slow, s > 0,
+                                              False, dbu_planar, hp, weights[0])
+            if split:
                 for i in range(n_dof):
-                    v[i] = hv[i] + 0.5 * h * a[i]
+                    slow[i] *= weights[0][i]
+                    if s > 0:
+                        v[i] += 0.5 * hp * slow[i]
+        if split:
+            for i in range(n_dof):
+                a_total[i] = a[i] + slow[i]
         held = step < hold_steps
         if held:
             bsf = gravity
@@ -758,9 +853,10 @@ def _integrate(mass, params, bp, start, settle_steps, trans, ends_raw, levers, l
         for i in range(n_dof):
             ui = (held_u * trans[i]) if held else u[i]
             vi = 0.0 if held else v[i]
-            ai = 0.0 if held else a[i]
+            ai = 0.0 if held else a_out[i]
             kinetic += 0.5 * mass[i] * vi * vi
-            leapfrog += 0.125 * mass[i] * h * h * ai * ai
+            ak = 0.0 if held else a[i] + subcycles * slow[i]
+            leapfrog += 0.125 * mass[i] * h * h * ak * ak
             potential += pot_z * mass[i] * ui * trans[i]
             if full:
                 out_u[s, i] = ui
@@ -802,7 +898,7 @@ def _integrate(mass, params, bp, start, settle_steps, trans, ends_raw, levers, l
             kind = s_kind[k]
             if kind == SENSE_BODY:
                 z, p = s_index[k, 0], s_index[k, 1]
-                acc = 0.0 if held else a[z] + (s_x[k] * a[p] if p >= 0 else 0.0)
+                acc = 0.0 if held else a_out[z] + (s_x[k] * a_out[p] if p >= 0 else 0.0)
                 out_sense[k, s] = acc - field_z
             elif kind == SENSE_FORCE:
                 out_sense[k, s] = f[s_index[k, 0]]
@@ -819,7 +915,7 @@ def _integrate(mass, params, bp, start, settle_steps, trans, ends_raw, levers, l
                 out_sense[k, s] = -(fx * cos_b + fz * sin_b) if s_index[k, 1] == 0 \
                     else fx * sin_b - fz * cos_b
             else:
-                out_sense[k, s] = _planar_sensor(kind, k, s_index, s_point, slots, geo, pout, a,
+                out_sense[k, s] = _planar_sensor(kind, k, s_index, s_point, slots, geo, pout, a_out,
                                                  v, held, field_x, field_z)
 
 
@@ -847,8 +943,8 @@ def _weights(mass, moved, trans):
 # per-variant wrappers cost the integration loop's compile several times over.
 @njit(cache=True, error_model="numpy", nogil=True)
 def run_kernel(first, stop, mass, settle_mass, params, bp, start, settle_steps, trans, ends,
-               levers, law, s_kind, s_index, s_x, motion, gravity, h, substeps, n_samples, t0,
-               full, out, pk, pv):
+               levers, law, cycled, s_kind, s_index, s_x, motion, gravity, h, substeps,
+               subcycles, n_samples, t0, full, out, pk, pv):
     """Integrate variants ``first`` to ``stop - 1`` (leading axis of ``mass``, ``settle_mass``,
     ``params``, ``levers``, ``bp``, ``start``, ``settle_steps`` and of the planar numbers ``pv``)
     one after the other into ``out`` (:func:`_outputs`): sensors, energy terms, the settling
@@ -865,12 +961,15 @@ def run_kernel(first, stop, mass, settle_mass, params, bp, start, settle_steps, 
               pv[3][j].copy(), np.zeros((n_p, planar.N_PO)), np.zeros(n_p), pv[4][j])
         # extended state vectors (see _forces); element ends index them through ``ends``
         _integrate(mass[j], params[j], bp[j], start[j], settle_steps[j], trans, ends, levers[j],
-                   law, s_kind, s_index, s_x, motion, gravity, h, substeps, n_samples, t0, full,
+                   law, cycled, s_kind, s_index, s_x, motion, gravity, h, substeps, subcycles,
+                   n_samples,
+                   t0, full,
                    out[0][j], out[1][j], out[2][j], out[3][j], out[4][j], out[5][j], out[6][j],
                    out[7][j], out[8][j], out[9][j], out[10][j], out[11][j], out[12][j],
                    _weights(mass[j], mass[j], trans), _weights(mass[j], settle_mass[j], trans),
                    np.zeros(n_el * laws.N_STATE), np.zeros(n_el * laws.N_AUX), np.zeros(n_el),
                    np.zeros(n_el), np.zeros(n_el), np.zeros(0), np.zeros(n_el),
+                   np.zeros(n_dof + 2), np.zeros(n_dof + 2), np.zeros(n_dof + 2),
                    np.zeros(n_dof + 2), np.zeros(n_dof + 2), np.zeros(n_dof + 2),
                    np.zeros(n_dof + 2), ends.copy(), pk, pw)
 
@@ -1005,6 +1104,12 @@ class RawResult:
             where = (f"in the settling under the belts' pretension: a stiffness too high for its "
                      f"step of {factor * step_us:.3g} µs ({factor:g} x the integration step, "
                      f"record.substeps {substeps})")
+        elif self.model.subcycles > 1:
+            where = (f"at t = {1e3 * (self.t0 + k / self.fs):.2f} ms: a stiffness too high for the "
+                     f"integration steps of {step_us:.3g} µs and, for the planar elements and "
+                     f"the 1-D elements on a planar body, "
+                     f"{self.model.subcycles * step_us:.3g} µs (record.substeps {substeps}, "
+                     f"record.subcycles {self.model.subcycles})")
         else:
             where = (f"at t = {1e3 * (self.t0 + k / self.fs):.2f} ms: a stiffness too high for the "
                      f"integration step of {step_us:.3g} µs (record.substeps {substeps})")
@@ -1030,8 +1135,9 @@ def run_model(m: ModelArrays, full: bool = True) -> list[RawResult]:
             np.stack([x.params.ravel() for x in v]),
             np.stack([x.base for x in v]), np.stack([x.start for x in v]),
             np.array([x.settle_steps for x in v], dtype=np.int64), t.translational, t.ends,
-            np.stack([x.levers for x in v]), t.law, t.sensor_kind, t.sensor_index, t.sensor_x,
-            t.motion, m.gravity, m.step_s, m.substeps, m.n_samples, m.t0, full, out, pk, pv)
+            np.stack([x.levers for x in v]), t.law, t.line_subcycled, t.sensor_kind, t.sensor_index, t.sensor_x,
+            t.motion, m.gravity, m.step_s, m.substeps, m.subcycles, m.n_samples, m.t0, full, out,
+            pk, pv)
     if len(v) < PARALLEL_FROM:
         run_kernel(0, len(v), *args)
     else:
@@ -1046,7 +1152,8 @@ def run_model(m: ModelArrays, full: bool = True) -> list[RawResult]:
 
 
 def integrate(scenario: Scenario, substeps: int | None = None, full: bool = True,
-              settle_speed: float = SETTLE_STATIC_SPEED) -> RawResult:
-    """Run the model of ``scenario`` over its record window (no DAQ); ``substeps`` and
-    ``settle_speed`` as :func:`assemble`'s."""
-    return run_model(assemble(scenario, substeps, settle_speed), full)[0]
+              settle_speed: float = SETTLE_STATIC_SPEED,
+              subcycles: int | None = None) -> RawResult:
+    """Run the model of ``scenario`` over its record window (no DAQ); ``substeps``,
+    ``settle_speed`` and ``subcycles`` as :func:`assemble`'s."""
+    return run_model(assemble(scenario, substeps, settle_speed, subcycles), full)[0]

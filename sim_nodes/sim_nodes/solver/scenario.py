@@ -57,7 +57,7 @@ expand_planar = getattr(components, "expand_planar", None)
 _DAQ_QUANTITY = {"noise_std": "nonnegative", "offset": "any", "bits": "int:positive",
                  "full_scale": "positive"}
 RECORD = {"fs_hz": "positive", "substeps": "int:positive", "pretrigger_s": "nonnegative",
-          "duration_s": "positive", "settle_s": "nonnegative"}
+          "duration_s": "positive", "settle_s": "nonnegative", "subcycles": "int:positive"}
 # What a scenario (or an override) may ask of a run: beyond these the arrays alone would not fit
 # in memory (a run keeps every channel's samples; 2 million float64 samples of 30 channels are
 # 0.5 GB) or the kernel would run for hours. The rate bound is the file readers' (1 MHz).
@@ -501,6 +501,9 @@ def _check_record_bounds(record: Mapping[str, float]) -> None:
     if samples > MAX_RECORD_SAMPLES:
         raise ScenarioError(f"record: {samples:.4g} samples per channel (fs_hz x (pretrigger_s + "
                             f"duration_s)), more than {MAX_RECORD_SAMPLES}")
+    if record["substeps"] % record["subcycles"]:
+        raise ScenarioError(f"record.subcycles ({record['subcycles']}) must divide "
+                            f"record.substeps ({record['substeps']})")
     if samples * record["substeps"] > MAX_SOLVER_STEPS:
         raise ScenarioError(f"record: {samples * record['substeps']:.4g} solver steps (samples x "
                             f"substeps), more than {MAX_SOLVER_STEPS}")
@@ -557,7 +560,8 @@ def validate_scenario(data: Mapping[str, Any]) -> Scenario:
         checked["repeats"] = check_section(data["repeats"], REPEATS, "repeats.")
     if "specimen" in data:
         checked["specimen"] = check_section(data["specimen"], SPECIMEN, "specimen.")
-    checked["record"] = check_section(data["record"], RECORD, "record.", {"settle_s": 0.3})
+    checked["record"] = check_section(data["record"], RECORD, "record.",
+                                      {"settle_s": 0.3, "subcycles": 1})
     _check_record_bounds(checked["record"])
     checked["daq"] = check_section(data["daq"], DAQ, "daq.")
     for quantity in ("acceleration", "force", "displacement"):
