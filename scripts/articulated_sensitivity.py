@@ -99,17 +99,20 @@ def penalty_table(name: str, base, measure, header: str, show) -> None:
              lambda f: hinge_penalty_overrides(base, 1.0, damping_factor=f))):
         print(f"\n{name}: every hinge's {what} ({', '.join(hinges(base))}) scaled together")
         print(header)
+        # the record's subcycles at each substeps, then every element at the finest step
+        steps = [(n, base.get("record.subcycles")) for n in SUBSTEPS] + [(SUBSTEPS[-1], 1)]
         for factor in factors:
-            for substeps in SUBSTEPS:
+            for substeps, subcycles in steps:
                 try:
-                    f = measure(name, [*overrides_for(factor), f"record.substeps={substeps}"])
+                    f = measure(name, [*overrides_for(factor), f"record.substeps={substeps}",
+                                       f"record.subcycles={subcycles}"])
                 except SolverDivergedError:
                     continue
-                print(show(f"{what} x{factor:g} (substeps {substeps}, subcycles "
-                           f"{base.get('record.subcycles')})", f), flush=True)
+                print(show(f"{what} x{factor:g} (substeps {substeps}, subcycles {subcycles})",
+                           f), flush=True)
                 break
             else:
-                print(f"{what} x{factor:g}: diverges at every substeps of {SUBSTEPS}")
+                print(f"{what} x{factor:g}: diverges at every (substeps, subcycles) of {steps}")
 
 
 def main(argv: list[str]) -> int:
