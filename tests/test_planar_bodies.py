@@ -431,3 +431,31 @@ def test_subcycles_that_do_not_divide_the_substeps_are_refused():
         load_scenario("drop-3m05-articulated", ["record.subcycles=3"])
     with pytest.raises(ValueError, match="must divide"):
         integrate(load_scenario("drop-3m05-articulated"), substeps=1)
+
+
+def test_a_release_inside_the_record_holds_whole_planar_steps_and_keeps_the_balance():
+    # a drop of 2 mm (a 20 ms fall) released inside the 50 ms pretrigger: held still until a
+    # step, chosen half a step past a subcycled step's boundary, so the hold differs by one
+    # step with subcycles 1 and 2
+    base = load_scenario("drop-3m05-articulated")
+    step = 1.0 / (base.get("record.fs_hz") * base.get("record.substeps"))
+    fall = base.get("record.pretrigger_s") - 744.5 * step
+    height = 0.5 * G0 * fall * fall
+    holds = {}
+    for cycles in (1, 2):
+        model = assemble(load_scenario("drop-3m05-articulated", [
+            f"base.height_m={height!r}", "record.duration_s=0.002", f"record.subcycles={cycles}"]))
+        holds[cycles] = model.variants[0].start[3]
+        assert holds[cycles] % cycles == 0
+        raw = run_model(model)[0]
+        # the held dummy sits where its settling left it: the balance has no jump at the
+        # release (the held samples had dropped the settling's offsets: 16 % of the energy)
+        assert raw.divergence == ""
+        assert np.abs(raw.energy_history.energy_error).max() < 1e-3
+        # time zero, first contact, still falls on a step, at the fall's speed
+        topology = model.topology
+        carriage = topology.body_dof[topology.body_names.index("carriage")]
+        at_zero = round(-raw.t0 * raw.fs)
+        assert raw.velocity[at_zero, carriage] == pytest.approx(-math.sqrt(2 * G0 * height),
+                                                                rel=1e-12)
+    assert holds == {1: 745, 2: 746}

@@ -851,7 +851,9 @@ def _integrate(mass, params, bp, start, settle_steps, trans, ends_raw, levers, l
         leapfrog = 0.0
         potential = 0.0
         for i in range(n_dof):
-            ui = (held_u * trans[i]) if held else u[i]
+            # held at the release height: where the settling left it, lifted from the fall's
+            # start (start_u) to the height (held_u)
+            ui = (held_u * trans[i] + (u[i] - start_u * trans[i])) if held else u[i]
             vi = 0.0 if held else v[i]
             ai = 0.0 if held else a_out[i]
             kinetic += 0.5 * mass[i] * vi * vi
