@@ -3,11 +3,18 @@ from __future__ import annotations
 
 import dataclasses
 
+import numpy as np
 import pytest
 import yaml
 
 from msgs_py.catalogue import CATALOGUE
-from sim_nodes.solver.scenario import Scenario, ScenarioError, list_scenarios, load_scenario
+from sim_nodes.solver.scenario import (
+    Scenario,
+    ScenarioError,
+    list_scenarios,
+    load_scenario,
+    scaled_overrides,
+)
 
 
 def test_shipped_scenario_loads_with_published_values():
@@ -124,3 +131,11 @@ def test_unknown_scenario_and_unknown_file_key(tmp_path):
     path.write_text(yaml.safe_dump(data))
     with pytest.raises(ScenarioError):
         load_scenario(str(path))
+
+
+def test_scaled_overrides_take_a_numpy_factor():
+    # numpy 2 writes a numpy scalar as np.float64(...), which an override cannot parse
+    scenario = load_scenario("drop-3m05")
+    path = "elements.seat_ea.plateau_n"
+    scaled = scenario.with_overrides(scaled_overrides(scenario, {path: np.float64(0.9)}))
+    assert scaled.get(path) == pytest.approx(0.9 * scenario.get(path), rel=1e-15)

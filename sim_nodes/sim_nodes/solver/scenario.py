@@ -739,8 +739,8 @@ def hinges(scenario: Scenario) -> list[str]:
 
 def scaled_overrides(scenario: Scenario, factors: Mapping[str, float]) -> list[str]:
     """Overrides setting each value path of ``factors`` to the scenario's own value times its
-    factor (``with_overrides`` form)."""
-    return [f"{path}={scenario.get(path) * factor!r}" for path, factor in factors.items()]
+    factor (``with_overrides`` form; a numpy factor too: numpy 2 writes ``np.float64(...)``)."""
+    return [f"{path}={float(scenario.get(path) * factor)!r}" for path, factor in factors.items()]
 
 
 def hinge_penalty_overrides(scenario: Scenario, factor: float,
