@@ -781,19 +781,22 @@ def _integrate(mass, params, bp, start, settle_steps, trans, ends_raw, levers, l
         # kick-drift-kick leapfrog of every force
         for _ in range(substeps // subcycles if s > 0 else 1):
             dbu_planar = 0.0
+            bu_planar = bu
             if s > 0:
                 if step + subcycles <= hold_steps:
                     step += subcycles
                     continue
-                bu_planar = bu
-                for i in range(n_dof):
-                    v[i] += 0.5 * hp * slow[i]
-                for i in range(n_dof + 1):
-                    hm[i] = 0.0
-                for _ in range(subcycles):
+                if split:
+                    for i in range(n_dof):
+                        v[i] += 0.5 * hp * slow[i]
+            for i in range(n_dof + 1):
+                hm[i] = 0.0
+            taken = subcycles if s > 0 else 1
+            for _ in range(taken):
+                bu_old = bu
+                if s > 0:
                     step += 1
                     t = t0 + step * h
-                    bu_old = bu
                     if motion != FIXED:
                         bu, bv, ba, bsf = base_motion(motion, bp, t, gravity)
                         u[n_dof] = bu
@@ -802,10 +805,14 @@ def _integrate(mass, params, bp, start, settle_steps, trans, ends_raw, levers, l
                         hv[i] = v[i] + 0.5 * h * a[i]
                         u[i] += h * hv[i]
                     fx, fz = body_field(motion, bp, t, gravity)
-                    base_work += _line_forces(u, hv, ends, levers, law, params, state, aux, d,
-                                              f, a, n_el, n_dof, work, bu - bu_old, cycled,
-                                              subcycled)
-                    _accelerations(a, weights, -fz, fx, n_dof, slots)
+                else:
+                    for i in range(n_dof + 2):
+                        hv[i] = v[i]
+                base_work += _line_forces(u, hv, ends, levers, law, params, state, aux, d, f, a,
+                                          n_el, n_dof, work if s > 0 else no_work,
+                                          bu - bu_old, cycled, subcycled)
+                _accelerations(a, weights, -fz, fx, n_dof, slots)
+                if s > 0:
                     if motion == SLED:  # the pulse's inertial load, trapezoid over the step
                         load = 0.5 * h * (sled_deceleration(bp, t - h) + sled_deceleration(bp, t))
                         for i in range(n_dof):
@@ -815,19 +822,12 @@ def _integrate(mass, params, bp, start, settle_steps, trans, ends_raw, levers, l
                                 base_work += load * bp[8] * mass[slots[b, 0]] * hv[slots[b, 0]]
                     for i in range(n_dof):
                         v[i] = hv[i] + 0.5 * h * a[i]
-                    for i in range(n_dof + 1):
-                        hm[i] += hv[i]
-                # the planar elements' rates: the mean over their step (its displacement / hp)
                 for i in range(n_dof + 1):
-                    hm[i] /= subcycles
-                dbu_planar = bu - bu_planar
-            else:
-                for i in range(n_dof + 2):
-                    hv[i] = v[i]
-                    hm[i] = v[i]
-                base_work += _line_forces(u, hv, ends, levers, law, params, state, aux, d, f,
-                                          a, n_el, n_dof, no_work, 0.0, cycled, subcycled)
-                _accelerations(a, weights, -fz, fx, n_dof, slots)
+                    hm[i] += hv[i]
+            # the planar elements' rates: the mean over their step (its displacement / hp)
+            for i in range(n_dof + 1):
+                hm[i] /= taken
+            dbu_planar = bu - bu_planar
             if split:
                 base_work += _line_forces(u, hm, ends, levers, law, params, state, aux, d, f,
                                           slow, n_el, n_dof, work if s > 0 else no_work,
