@@ -7,9 +7,10 @@ Drop figures on the CFC 180 channels (as the demo reads them), the lumbar load c
 the EA load and the dynamic factor, the energy split by group with the energy error against the
 parts' own work, the cushion's largest penetration; what loads the lumbar cell at its peak (raw
 channels: the cushion's force and penetration against its travel to the solid stop, the
-pelvis's and the bucket's pitch); then the raw lumbar peak, raw pelvis acceleration and energy
-error at 1, 2, 4 and 8 substeps, and the raw acceleration channel whose peak is furthest from
-8 substeps' (at 1, the carriage's: why the record keeps 2).
+pelvis's and the bucket's pitch); then the raw lumbar peak, raw pelvis acceleration, energy
+error and settling time at 2, 4 and 8 substeps with the record's subcycles and at 1 and 2 with
+every element at every step, and the raw acceleration channel whose peak is furthest from 8
+substeps' (at 1, the carriage's: why the structure keeps 2).
 """
 from __future__ import annotations
 
@@ -88,8 +89,9 @@ def main(argv: list[str]) -> int:
         # the raw acceleration whose peak is furthest from 8 substeps' (the issue allows 5 %)
         change = np.abs(np.abs(raw.sensors[:, accelerations]).max(axis=0) / fine - 1.0)
         worst = int(np.argmax(change))
-        print(f"substeps {substeps}, subcycles {subcycles}: lumbar raw {lumbar:.0f} N, pelvis raw {pelvis:.0f} m/s2, "
-              f"energy error {error:.2e}; furthest raw acceleration from 8 substeps: "
+        print(f"substeps {substeps}, subcycles {subcycles}: lumbar raw {lumbar:.0f} N, "
+              f"pelvis raw {pelvis:.0f} m/s2, energy error {error:.2e}; "
+              f"furthest raw acceleration from 8 substeps: "
               f"{names[accelerations[worst]]} {100 * change[worst]:.1f} %; settling "
               f"{raw.settling_s:.3f} s")
     return 0

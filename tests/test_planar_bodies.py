@@ -354,12 +354,13 @@ def test_every_shipped_planar_rig_settles_static_within_its_settle_s(name):
 LUMBAR_BOUND, ACCELERATION_BOUND = 0.02, 0.05
 
 
-def _step_misses(scenario, substeps: int, subcycles: int | None = None) -> dict[str, float]:
+def _step_misses(scenario, substeps: int, subcycles: int | None = None,
+                 fine=None) -> dict[str, float]:
     """Each bounded channel's peak at ``substeps`` (and ``subcycles``; default the record's)
-    against 8 substeps' at the record's subcycles, relative, over its bound (above 1: out of
-    it)."""
+    against 8 substeps' at the record's subcycles (``fine``, that run if already made),
+    relative, over its bound (above 1: out of it)."""
     shipped = integrate(scenario, substeps=substeps, subcycles=subcycles)
-    fine = integrate(scenario, substeps=8)
+    fine = fine if fine is not None else integrate(scenario, substeps=8)
     misses = {}
     for k, name in enumerate(shipped.model.topology.channels):
         unit = CATALOGUE[name].unit
@@ -410,10 +411,11 @@ def test_the_drops_occupant_steps_once_per_sample_on_its_structures_two_steps():
     # the occupant at one step per sample is within the issue's bounds of 8 substeps' (as every
     # element at one step per sample is, but for the structure: the test above), the carriage
     # at two steps per sample
-    misses = _step_misses(scenario, 2)
+    fine = integrate(scenario, substeps=8)
+    misses = _step_misses(scenario, 2, fine=fine)
     assert max(misses.values()) < 0.5, misses
-    assert misses["carriage_az"] == pytest.approx(_step_misses(scenario, 2, 1)["carriage_az"],
-                                                  abs=0.02)
+    every_step = _step_misses(scenario, 2, 1, fine=fine)
+    assert misses["carriage_az"] == pytest.approx(every_step["carriage_az"], abs=0.02)
 
 
 @pytest.mark.parametrize("name", ["drop-3m05", "vdt-10g", "honeycomb-block-drop"])

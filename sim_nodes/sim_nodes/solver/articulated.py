@@ -680,9 +680,9 @@ def _text(data: dict, d: Dummy) -> str:
     out += [f"  {k}: {_flow(v)}" for k, v in data["sensors"].items()]
     record = _with_line(_block(base_lines, "record"), "duration_s",
                         f"  duration_s: {data['record']['duration_s']}  # {DURATION_NOTE}")
-    record = _with_line(record, "substeps",
-                        f"  substeps: {data['record']['substeps']}  # {SUBSTEPS_NOTE}")
-    record.insert(record.index(f"  substeps: {data['record']['substeps']}  # {SUBSTEPS_NOTE}") + 1,
+    substeps = f"  substeps: {data['record']['substeps']}  # {SUBSTEPS_NOTE}"
+    record = _with_line(record, "substeps", substeps)
+    record.insert(record.index(substeps) + 1,
                   f"  subcycles: {data['record']['subcycles']}  # {SUBCYCLES_NOTE}")
     record = _with_line(record, "settle_s",
                         f"  settle_s: {data['record']['settle_s']}  # assumed: the longest "

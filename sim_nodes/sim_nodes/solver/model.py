@@ -780,7 +780,6 @@ def _integrate(mass, params, bp, start, settle_steps, trans, ends_raw, levers, l
         # planar elements' forces at the end kick the other half.  At one subcycle the
         # kick-drift-kick leapfrog of every force
         for _ in range(substeps // subcycles if s > 0 else 1):
-            dbu_planar = 0.0
             bu_planar = bu
             if s > 0:
                 if step + subcycles <= hold_steps:
@@ -964,8 +963,7 @@ def run_kernel(first, stop, mass, settle_mass, params, bp, start, settle_steps, 
         # extended state vectors (see _forces); element ends index them through ``ends``
         _integrate(mass[j], params[j], bp[j], start[j], settle_steps[j], trans, ends, levers[j],
                    law, cycled, s_kind, s_index, s_x, motion, gravity, h, substeps, subcycles,
-                   n_samples,
-                   t0, full,
+                   n_samples, t0, full,
                    out[0][j], out[1][j], out[2][j], out[3][j], out[4][j], out[5][j], out[6][j],
                    out[7][j], out[8][j], out[9][j], out[10][j], out[11][j], out[12][j],
                    _weights(mass[j], mass[j], trans), _weights(mass[j], settle_mass[j], trans),
@@ -1106,15 +1104,15 @@ class RawResult:
             where = (f"in the settling under the belts' pretension: a stiffness too high for its "
                      f"step of {factor * step_us:.3g} µs ({factor:g} x the integration step, "
                      f"record.substeps {substeps})")
-        elif self.model.subcycles > 1:
-            where = (f"at t = {1e3 * (self.t0 + k / self.fs):.2f} ms: a stiffness too high for the "
-                     f"integration steps of {step_us:.3g} µs and, for the planar elements and "
-                     f"the 1-D elements on a planar body, "
-                     f"{self.model.subcycles * step_us:.3g} µs (record.substeps {substeps}, "
-                     f"record.subcycles {self.model.subcycles})")
         else:
+            cycles = self.model.subcycles
+            steps = (f"integration step of {step_us:.3g} µs (record.substeps {substeps})"
+                     if cycles == 1 else
+                     f"integration steps of {step_us:.3g} µs and, for the planar elements and "
+                     f"the 1-D elements on a planar body, {cycles * step_us:.3g} µs "
+                     f"(record.substeps {substeps}, record.subcycles {cycles})")
             where = (f"at t = {1e3 * (self.t0 + k / self.fs):.2f} ms: a stiffness too high for the "
-                     f"integration step of {step_us:.3g} µs (record.substeps {substeps})")
+                     f"{steps}")
         return f"the solution diverged {where}; raise record.substeps or lower it"
 
     def body(self, name: str) -> int:
@@ -1137,9 +1135,9 @@ def run_model(m: ModelArrays, full: bool = True) -> list[RawResult]:
             np.stack([x.params.ravel() for x in v]),
             np.stack([x.base for x in v]), np.stack([x.start for x in v]),
             np.array([x.settle_steps for x in v], dtype=np.int64), t.translational, t.ends,
-            np.stack([x.levers for x in v]), t.law, t.line_subcycled, t.sensor_kind, t.sensor_index, t.sensor_x,
-            t.motion, m.gravity, m.step_s, m.substeps, m.subcycles, m.n_samples, m.t0, full, out,
-            pk, pv)
+            np.stack([x.levers for x in v]), t.law, t.line_subcycled, t.sensor_kind,
+            t.sensor_index, t.sensor_x, t.motion, m.gravity, m.step_s, m.substeps, m.subcycles,
+            m.n_samples, m.t0, full, out, pk, pv)
     if len(v) < PARALLEL_FROM:
         run_kernel(0, len(v), *args)
     else:
