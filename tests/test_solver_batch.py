@@ -5,20 +5,21 @@ import numpy as np
 import pytest
 
 from sim_nodes.solver import load_scenario, simulate, simulate_batch, topology_key
-from sim_nodes.solver.model import PARALLEL_FROM, assemble_variants
+from sim_nodes.solver.model import BATCH_GROUP, PARALLEL_FROM, assemble_variants
 
 
 def _variants(n: int) -> list:
     base = load_scenario("drop-3m05")
-    return [base.with_overrides([f"elements.seat_ea.plateau_n={10500.0 + 150.0 * k}",
+    return [base.with_overrides([f"elements.seat_ea.plateau_n={10500.0 + 40.0 * k}",
                                  f"bodies.torso.mass_kg={30.0 + 0.2 * k}"]) for k in range(n)]
 
 
-@pytest.mark.parametrize("n", [3, PARALLEL_FROM + 2])  # serial and parallel kernels
+# serial and parallel kernels, and groups in flight together (the last one run serially)
+@pytest.mark.parametrize("n", [3, PARALLEL_FROM + 2, 2 * BATCH_GROUP + 3])
 def test_each_variant_of_a_batch_is_bit_identical_to_its_single_run(n):
     scenarios = _variants(n)
     batch = simulate_batch(scenarios, full=True)
-    for k in (0, n // 2, n - 1):
+    for k in sorted({0, n // 2, BATCH_GROUP, n - 1} & set(range(n))):
         single = simulate(scenarios[k])
         for name, values in single.channels.channels.items():
             assert np.array_equal(batch[k].channels.channels[name], values), (k, name)
@@ -38,6 +39,9 @@ def test_variants_must_share_the_rig():
     assert topology_key(shorter) != topology_key(base)
     with pytest.raises(ValueError, match="record"):
         assemble_variants([base, shorter])
+    # in a batch of several groups, a later group's variant is held to the first's rig too
+    with pytest.raises(ValueError, match="share"):
+        simulate_batch([base] * (BATCH_GROUP + 1) + [other])
 
 
 def test_lever_arms_are_numbers_of_a_variant():

@@ -32,8 +32,10 @@ of the same compiled code, so a variant gives the same samples in a batch as alo
 """
 from __future__ import annotations
 
+import collections
 import functools
 import math
+from collections.abc import Iterator
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
@@ -475,8 +477,9 @@ def assemble(scenario: Scenario, substeps: int | None = None,
 
 def assemble_variants(scenarios, substeps: int | None = None,
                       settle_speed: float = SETTLE_STATIC_SPEED,
-                      subcycles: int | None = None) -> ModelArrays:
-    """Kernel arrays of variants of one rig (same topology and record; any numbers)."""
+                      subcycles: int | None = None, key: tuple | None = None) -> ModelArrays:
+    """Kernel arrays of variants of one rig (same topology and record; any numbers): the
+    :func:`topology_key` ``key`` (default: the first's)."""
     scenarios = list(scenarios)
     first = scenarios[0]
     topo = _topology(first)
@@ -492,7 +495,7 @@ def assemble_variants(scenarios, substeps: int | None = None,
     n_samples = int(round((record["pretrigger_s"] + record["duration_s"]) * fs)) + 1
     pretrigger = round(record["pretrigger_s"] * fs) / fs
     variants, heights = [], []
-    key = topology_key(first)
+    key = topology_key(first) if key is None else key
     for s in scenarios:
         if topology_key(s) != key:
             raise ValueError("variants must share the rig's topology (bodies, elements, their "
@@ -998,6 +1001,7 @@ def _outputs(n_var: int, n_samples: int, n_dof: int, n_el: int, n_sense: int, fu
 
 PARALLEL_FROM = 8  # variants; fewer run on one core (no thread start-up)
 PARALLEL_CHUNK = 4  # variants a thread takes at a time
+BATCH_GROUP = 16  # variants :func:`run_variants` assembles and starts at a time
 _POOL: list[ThreadPoolExecutor] = []
 
 
@@ -1123,6 +1127,13 @@ class RawResult:
 
 def run_model(m: ModelArrays, full: bool = True) -> list[RawResult]:
     """Run every variant of ``m``; one :class:`RawResult` each."""
+    return start_model(m, full)()
+
+
+def start_model(m: ModelArrays, full: bool = True) -> _StartedRun:
+    """Start every variant of ``m`` (from :data:`PARALLEL_FROM` of them on the batch's threads,
+    returning at once; fewer run here and now) and return what waits for them and gives one
+    :class:`RawResult` each."""
     t = m.topology
     v = m.variants
     out = _outputs(len(v), m.n_samples, t.translational.size, t.law.size, t.sensor_kind.size, full,
@@ -1138,6 +1149,7 @@ def run_model(m: ModelArrays, full: bool = True) -> list[RawResult]:
             np.stack([x.levers for x in v]), t.law, t.line_subcycled, t.sensor_kind,
             t.sensor_index, t.sensor_x, t.motion, m.gravity, m.step_s, m.substeps, m.subcycles,
             m.n_samples, m.t0, full, out, pk, pv)
+    chunks = []
     if len(v) < PARALLEL_FROM:
         run_kernel(0, len(v), *args)
     else:
@@ -1145,10 +1157,51 @@ def run_model(m: ModelArrays, full: bool = True) -> list[RawResult]:
         # busier core takes fewer (a static split waits for the slower half)
         chunks = [_pool().submit(run_kernel, j, min(j + PARALLEL_CHUNK, len(v)), *args)
                   for j in range(0, len(v), PARALLEL_CHUNK)]
-        for chunk in chunks:
+
+    return _StartedRun(m, out, chunks)
+
+
+@dataclass(frozen=True)
+class _StartedRun:
+    """:func:`start_model`'s variants: called, it waits for them and gives their results."""
+
+    model: ModelArrays
+    out: tuple
+    chunks: list
+
+    def __call__(self) -> list[RawResult]:
+        for chunk in self.chunks:
             chunk.result()
-    return [RawResult(m.t0, m.fs, out[0][j].T, *(arr[j] for arr in out[1:]), m, j)
-            for j in range(len(v))]
+        m, out = self.model, self.out
+        return [RawResult(m.t0, m.fs, out[0][j].T, *(arr[j] for arr in out[1:]), m, j)
+                for j in range(len(m.variants))]
+
+    def cancel(self) -> None:
+        """Drop the chunks no thread has started (a caller that stopped waiting for them)."""
+        for chunk in self.chunks:
+            chunk.cancel()
+
+
+def run_variants(scenarios, full: bool = False) -> Iterator[RawResult]:
+    """Run variants of one rig (as :func:`assemble_variants` takes them) group by group of
+    :data:`BATCH_GROUP`, two groups in flight: while the batch's threads integrate, the next
+    group is assembled and the caller takes the finished one's results, work that would
+    otherwise leave the threads idle.  One :class:`RawResult` each, in order, the samples of
+    one :func:`run_model` of them all."""
+    scenarios = list(scenarios)
+    key = topology_key(scenarios[0])
+    in_flight = collections.deque()
+    try:
+        for at in range(0, len(scenarios), BATCH_GROUP):
+            in_flight.append(start_model(assemble_variants(scenarios[at:at + BATCH_GROUP],
+                                                           key=key), full))
+            if len(in_flight) == 2:
+                yield from in_flight.popleft()()
+        while in_flight:
+            yield from in_flight.popleft()()
+    finally:  # stopped early (a rig that is not the batch's, a caller that left)
+        for started in in_flight:
+            started.cancel()
 
 
 def integrate(scenario: Scenario, substeps: int | None = None, full: bool = True,

@@ -15,7 +15,7 @@ from msgs_py.channelset import ChannelSet
 from msgs_py.errors import InputError
 from sim_nodes.solver.daq import acquire, sensor_models
 from sim_nodes.solver.energy import EnergyHistory
-from sim_nodes.solver.model import RawResult, assemble_variants, run_model
+from sim_nodes.solver.model import RawResult, assemble_variants, run_model, run_variants
 from sim_nodes.solver.scenario import Scenario
 
 
@@ -88,5 +88,5 @@ def simulate_batch(scenarios: Sequence[Scenario], seeds: Sequence[int | None] | 
     returned as it ran (its ``raw.divergence`` says where), not raised: the others stand."""
     scenarios = list(scenarios)
     seeds = list(seeds) if seeds is not None else [None] * len(scenarios)
-    raws = run_model(assemble_variants(scenarios), full)
+    raws = run_variants(scenarios, full)
     return [_result(s, r, seed) for s, r, seed in zip(scenarios, raws, seeds, strict=True)]
