@@ -93,7 +93,11 @@ def hunt_crossley(p, o, d, rate):
 @njit(cache=True, error_model="numpy", _nrt=False)
 def hunt_crossley_stored(p, o, d):
     x = d - p[o + 3]
-    return p[o] * x ** (p[o + 1] + 1.0) / (p[o + 1] + 1.0) if x > 0.0 else 0.0
+    if x <= 0.0:
+        return 0.0
+    n = p[o + 1]
+    # the linear law's x² without pow, as the force's x (a libm call every sample)
+    return p[o] * (x * x if n == 1.0 else x ** (n + 1.0)) / (n + 1.0)
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
