@@ -791,8 +791,9 @@ def _integrate(mass, params, bp, start, settle_steps, trans, ends_raw, levers, l
                 if split:
                     for i in range(n_dof):
                         v[i] += 0.5 * hp * slow[i]
-            for i in range(n_dof + 1):
-                hm[i] = 0.0
+            if split:
+                for i in range(n_dof + 1):
+                    hm[i] = 0.0
             taken = subcycles if s > 0 else 1
             for _ in range(taken):
                 bu_old = bu
@@ -824,18 +825,22 @@ def _integrate(mass, params, bp, start, settle_steps, trans, ends_raw, levers, l
                                 base_work += load * bp[8] * mass[slots[b, 0]] * hv[slots[b, 0]]
                     for i in range(n_dof):
                         v[i] = hv[i] + 0.5 * h * a[i]
+                if split:
+                    for i in range(n_dof + 1):
+                        hm[i] += hv[i]
+            # the planar elements' rates: the mean over their step (its displacement / hp); a
+            # rig that steps everything together takes one step a block, at its own rates
+            if split:
                 for i in range(n_dof + 1):
-                    hm[i] += hv[i]
-            # the planar elements' rates: the mean over their step (its displacement / hp)
-            for i in range(n_dof + 1):
-                hm[i] /= taken
+                    hm[i] /= taken
+            rates = hm if split else hv
             dbu_planar = bu - bu_planar
             if split:
                 base_work += _line_forces(u, hm, ends, levers, law, params, state, aux, d, f,
                                           slow, n_el, n_dof, work if s > 0 else no_work,
                                           dbu_planar, cycled, 0)
             # (every planar body's row also without planar elements: its accelerometers read it)
-            base_work += planar.planar_forces(u, hm, slots, pw[0], pkind, pbody, plaw, pw[1], lp,
+            base_work += planar.planar_forces(u, rates, slots, pw[0], pkind, pbody, plaw, pw[1], lp,
                                               pw[3], laux, geo, ps, pout, pwork, slow, s > 0,
                                               False, dbu_planar, hp, weights[0])
             if split:
@@ -1130,10 +1135,11 @@ def run_model(m: ModelArrays, full: bool = True) -> list[RawResult]:
     return start_model(m, full)()
 
 
-def start_model(m: ModelArrays, full: bool = True) -> _StartedRun:
+def start_model(m: ModelArrays, full: bool = True, last: bool = True) -> _StartedRun:
     """Start every variant of ``m`` (from :data:`PARALLEL_FROM` of them on the batch's threads,
     returning at once; fewer run here and now) and return what waits for them and gives one
-    :class:`RawResult` each."""
+    :class:`RawResult` each.  ``last``: no work is queued behind them, so the last few go to
+    the threads one at a time and the threads finish together."""
     t = m.topology
     v = m.variants
     out = _outputs(len(v), m.n_samples, t.translational.size, t.law.size, t.sensor_kind.size, full,
@@ -1155,8 +1161,10 @@ def start_model(m: ModelArrays, full: bool = True) -> _StartedRun:
     else:
         # variants handed to the threads a few at a time: on a shared machine the thread on the
         # busier core takes fewer (a static split waits for the slower half)
-        chunks = [_pool().submit(run_kernel, j, min(j + PARALLEL_CHUNK, len(v)), *args)
-                  for j in range(0, len(v), PARALLEL_CHUNK)]
+        bulk = len(v) - numba.config.NUMBA_NUM_THREADS * PARALLEL_CHUNK if last else len(v)
+        spans = [(j, min(j + PARALLEL_CHUNK, bulk)) for j in range(0, bulk, PARALLEL_CHUNK)] \
+            + [(j, j + 1) for j in range(max(bulk, 0), len(v))]
+        chunks = [_pool().submit(run_kernel, first, stop, *args) for first, stop in spans]
 
     return _StartedRun(m, out, chunks)
 
@@ -1194,7 +1202,8 @@ def run_variants(scenarios, full: bool = False) -> Iterator[RawResult]:
     try:
         for at in range(0, len(scenarios), BATCH_GROUP):
             in_flight.append(start_model(assemble_variants(scenarios[at:at + BATCH_GROUP],
-                                                           key=key), full))
+                                                           key=key), full,
+                                         last=at + BATCH_GROUP >= len(scenarios)))
             if len(in_flight) == 2:
                 yield from in_flight.popleft()()
         while in_flight:
