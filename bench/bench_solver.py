@@ -36,6 +36,8 @@ def run(repeats: int = 21, batch_repeats: int = 3) -> dict[str, float]:
     (every channel, energy history) per wall second with 1000 variants in one batch, scenarios
     already built (median of ``batch_repeats``); ``solver_batch_vs_single``: that rate over the
     rate of the same runs one :func:`simulate` call at a time (baseline in this process);
+    ``solver_batch_cores`` the batch's CPU s per wall s (the cores it kept busy: on 2 cores,
+    2 less what the serial Python between the threads' work costs);
     the ``planar_`` figures of :func:`run_planar`."""
     scenario = load_scenario("drop-3m05")
     result = simulate(scenario)  # JIT compile (or load the cache)
@@ -67,6 +69,7 @@ def run(repeats: int = 21, batch_repeats: int = 3) -> dict[str, float]:
             "solver_steps_per_s": steps / full, "simulated_s": simulated,
             "solver_batch_runs_per_s": BATCH_VARIANTS / batch_wall,
             "solver_batch_cpu_ms_per_run": 1e3 * batch_cpu / BATCH_VARIANTS,
+            "solver_batch_cores": batch_cpu / batch_wall,
             "solver_batch_vs_single": single * BATCH_VARIANTS / batch_wall, **run_planar()}
 
 
@@ -76,8 +79,8 @@ ARTICULATED = "drop-3m05-articulated"
 def run_planar(repeats: int = 11, batch_variants: int = 200) -> dict[str, float]:
     """The same figures for drop-3m05 with the articulated Hybrid II (``drop-3m05-articulated``):
     ``planar_solver_rtf`` of a full :func:`simulate`, ``planar_batch_runs_per_s`` and its CPU
-    ms per run with ``batch_variants`` variants (lumbar hinge penalty stiffness spread by
-    ±5 %); ``planar_over_1d_run_time``: a full run's wall time over the 1-D drop-3m05's, the
+    ms per run and ``planar_batch_cores`` with ``batch_variants`` variants (lumbar hinge
+    penalty stiffness spread by ±5 %); ``planar_over_1d_run_time``: a full run's wall time over the 1-D drop-3m05's, the
     two run in turn (the median of the ratios): this machine's speed drifts by up to 2× from one
     minute to the next, the ratio much less.  ``planar_settling_share``: the share of a full
     run's wall time its settling under the belts' pretension takes, against the same run with
@@ -116,7 +119,8 @@ def run_planar(repeats: int = 11, batch_variants: int = 200) -> dict[str, float]
             "planar_settling_share": statistics.median(settling),
             "planar_settling_s": result.raw.settling_s,
             "planar_batch_runs_per_s": batch_variants / wall,
-            "planar_batch_cpu_ms_per_run": 1e3 * cpu / batch_variants}
+            "planar_batch_cpu_ms_per_run": 1e3 * cpu / batch_variants,
+            "planar_batch_cores": cpu / wall}
 
 
 COLD_RUN = """

@@ -82,7 +82,8 @@ def simulate(scenario: Scenario, seed: int | None = None, substeps: int | None =
 
 def simulate_batch(scenarios: Sequence[Scenario], seeds: Sequence[int | None] | None = None,
                    full: bool = False) -> list[SimResult]:
-    """Simulate variants of one rig together (one compiled call, parallel over variants).
+    """Simulate variants of one rig together (the compiled kernel on the batch's threads,
+    parallel over variants, group by group: :func:`~sim_nodes.solver.model.run_variants`).
 
     Each variant gives the same samples as its :func:`simulate` run; one that diverged is
     returned as it ran (its ``raw.divergence`` says where), not raised: the others stand."""

@@ -9,7 +9,7 @@ filtered (the others would be thrown away). A path may name one entry of a list,
 point's override then writes the whole list.
 
 :func:`evaluate_batch` hands a batch to the solver's batch kernel: the points' scenarios go to
-``simulate_batch`` together (one compiled call, parallel over variants), grouped by rig
+``simulate_batch`` together (the compiled kernel, parallel over variants), grouped by rig
 topology; a variant gives the samples of its single run, so a point has the same outcome in any
 batch as alone. Spread over Dask, each chunk of points is one such batch.
 
