@@ -29,6 +29,17 @@ def variants(n: int) -> list:
             for factors in rng.uniform(0.95, 1.05, size=(n, len(VARIED))).tolist()]
 
 
+def timed_batch(batch: list, repeats: int) -> tuple[float, float]:
+    """Wall and CPU s of one :func:`simulate_batch` of ``batch``: the medians of ``repeats``."""
+    walls, cpus = [], []
+    for _ in range(repeats):
+        start, cpu = time.perf_counter(), time.process_time()
+        simulate_batch(batch)
+        walls.append(time.perf_counter() - start)
+        cpus.append(time.process_time() - cpu)
+    return statistics.median(walls), statistics.median(cpus)
+
+
 def run(repeats: int = 21, batch_repeats: int = 3) -> dict[str, float]:
     """``solver_rtf``: simulated s / wall s of a full :func:`simulate` (median of ``repeats``);
     ``kernel_rtf`` the same for the integration alone; ``solver_steps_per_s`` integrator steps
@@ -57,13 +68,7 @@ def run(repeats: int = 21, batch_repeats: int = 3) -> dict[str, float]:
     single = median_wall(lambda s: simulate(s, full=False))  # what a batch variant returns
     batch = variants(BATCH_VARIANTS)
     simulate_batch(batch[:PARALLEL_FROM])  # the parallel kernel loaded and its threads started
-    walls, cpus = [], []
-    for _ in range(batch_repeats):
-        start, cpu = time.perf_counter(), time.process_time()
-        simulate_batch(batch)
-        walls.append(time.perf_counter() - start)
-        cpus.append(time.process_time() - cpu)
-    batch_wall, batch_cpu = statistics.median(walls), statistics.median(cpus)
+    batch_wall, batch_cpu = timed_batch(batch, batch_repeats)
     # CPU seconds too: on a shared machine the wall figures say as much about the load
     return {"solver_rtf": simulated / full, "kernel_rtf": simulated / kernel,
             "solver_steps_per_s": steps / full, "simulated_s": simulated,
@@ -76,13 +81,15 @@ def run(repeats: int = 21, batch_repeats: int = 3) -> dict[str, float]:
 ARTICULATED = "drop-3m05-articulated"
 
 
-def run_planar(repeats: int = 11, batch_variants: int = 200) -> dict[str, float]:
+def run_planar(repeats: int = 11, batch_variants: int = 200,
+               batch_repeats: int = 3) -> dict[str, float]:
     """The same figures for drop-3m05 with the articulated Hybrid II (``drop-3m05-articulated``):
-    ``planar_solver_rtf`` of a full :func:`simulate`, ``planar_batch_runs_per_s`` and its CPU
+    ``planar_solver_rtf`` of a full :func:`simulate`, ``planar_batch_runs_per_s`` (the median of
+    ``batch_repeats``, as the 1-D one; one batch until 2026-12-24's seventh session) and its CPU
     ms per run and ``planar_batch_cores`` with ``batch_variants`` variants (lumbar hinge
-    penalty stiffness spread by ±5 %); ``planar_over_1d_run_time``: a full run's wall time over the 1-D drop-3m05's, the
-    two run in turn (the median of the ratios): this machine's speed drifts by up to 2× from one
-    minute to the next, the ratio much less.  ``planar_settling_share``: the share of a full
+    penalty stiffness spread by ±5 %); ``planar_over_1d_run_time``: a full run's wall time over
+    the 1-D drop-3m05's, the two run in turn (the median of the ratios): this machine's speed
+    drifts by up to 2× from one minute to the next, the ratio much less.  ``planar_settling_share``: the share of a full
     run's wall time its settling under the belts' pretension takes, against the same run with
     no settling (``record.settle_s`` 0) run in turn (the median of the rounds), and
     ``planar_settling_s`` the simulated time that settling took (its steps do not change with
@@ -111,9 +118,7 @@ def run_planar(repeats: int = 11, batch_variants: int = 200) -> dict[str, float]
                                                       {"joints.lumbar.stiffness_npm": f}))
              for f in rng.uniform(0.95, 1.05, size=batch_variants).tolist()]
     simulate_batch(batch[:PARALLEL_FROM])
-    start, cpu = time.perf_counter(), time.process_time()
-    simulate_batch(batch)
-    wall, cpu = time.perf_counter() - start, time.process_time() - cpu
+    wall, cpu = timed_batch(batch, batch_repeats)
     return {"planar_solver_rtf": simulated / statistics.median(walls),
             "planar_over_1d_run_time": statistics.median(ratios),
             "planar_settling_share": statistics.median(settling),
