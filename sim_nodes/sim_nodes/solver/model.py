@@ -271,9 +271,9 @@ def topology_key(scenario: Scenario) -> tuple:
                    *p.bodies, p.family) for p in _planar_parts(rig)))
 
 
-def _rotate(theta: float, point: tuple[float, float]) -> np.ndarray:
+def _rotate(theta: float, point) -> tuple[float, float]:
     c, s = math.cos(theta), math.sin(theta)
-    return np.array([c * point[0] - s * point[1], s * point[0] + c * point[1]])
+    return c * point[0] - s * point[1], s * point[0] + c * point[1]
 
 
 def _planar_numbers(rig, pose0: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -281,19 +281,23 @@ def _planar_numbers(rig, pose0: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.
 
     A joint assembles unloaded: its ``from`` point is taken where the ``to`` point is at time
     zero (a translational joint: across its axis only), as every 1-D element starts unloaded;
-    a cable's reference length is its length at time zero (after settling: its settled one)."""
+    a cable's reference length is its length at time zero (after settling: its settled one).
+    (Rows built as lists and stored once: per variant of a batch, small numpy writes were most
+    of its assembly.)"""
     row = {b.name: i for i, b in enumerate(rig.bodies)} | {BASE: len(rig.bodies)}
     parts = _planar_parts(rig)
     pp = np.zeros((len(parts), planar.N_PP))
     lp = np.zeros((len(parts), laws.N_PARAM))
     ps = np.zeros((len(parts), planar.N_PS))
+    poses = pose0.tolist()
 
-    def world(body: str, point) -> np.ndarray:
-        x, z, theta = pose0[row[body]]
-        return np.array([x, z]) + _rotate(theta, point)
+    def world(body: str, point) -> tuple[float, float]:
+        x, z, theta = poses[row[body]]
+        rx, rz = _rotate(theta, point)
+        return x + rx, z + rz
 
     for e, part in enumerate(parts):
-        p = pp[e]
+        p = [0.0] * planar.N_PP
         if isinstance(part, Contact):
             p[planar.C_POINT:planar.C_POINT + 2] = part.surface_point_m
             angle = math.radians(part.normal_deg)
@@ -311,6 +315,7 @@ def _planar_numbers(rig, pose0: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.
                                                 shape["radius_m"])
             p[planar.C_MU], p[planar.C_SLIP] = part.friction, part.slip_speed_mps
             p[planar.C_PRESLIDE] = part.presliding_m
+            pp[e] = p
             lp[e] = laws.LAWS[part.law].row(part.params)
             continue
         a, b = row[part.lower], row[part.upper]
@@ -321,15 +326,17 @@ def _planar_numbers(rig, pose0: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.
             p[planar.K_K], p[planar.K_C] = part.stiffness_npm, part.damping_nspm
             p[planar.K_SLACK], p[planar.K_T0] = part.slack_m, part.pretension_n
             p[planar.K_L0] = ps[e, 2] = float(np.linalg.norm(
-                target - world(part.lower, part.lower_point_m)))
+                np.subtract(target, world(part.lower, part.lower_point_m))))
+            pp[e] = p
             continue
-        theta_a = pose0[a, 2]
-        local = _rotate(-theta_a, target - pose0[a, :2])  # the to point in the from body's frame
+        xa, za, theta_a = poses[a]
+        # the to point in the from body's frame
+        local = _rotate(-theta_a, (target[0] - xa, target[1] - za))
         if part.type == "translational":
             axis = math.radians(part.axis_deg)
             across = np.array([-math.sin(axis), math.cos(axis)])
             given = np.array(part.lower_point_m)
-            local = given + across * float(np.dot(local - given, across))
+            local = given + across * float(np.dot(np.subtract(local, given), across))
             p[planar.J_AXIS:planar.J_AXIS + 2] = math.cos(axis), math.sin(axis)
         p[planar.J_FROM:planar.J_FROM + 2] = local
         p[planar.J_TO:planar.J_TO + 2] = part.upper_point_m
@@ -342,7 +349,8 @@ def _planar_numbers(rig, pose0: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.
             else (-planar.NO_STOP, planar.NO_STOP)
         p[planar.J_LO], p[planar.J_HI] = lo, hi
         p[planar.J_KS], p[planar.J_CS] = r["stop_stiffness_nmprad"], r["stop_damping_nmsprad"]
-        p[planar.J_PHI0] = pose0[b, 2] - theta_a
+        p[planar.J_PHI0] = poses[b][2] - theta_a
+        pp[e] = p
     return pp.ravel(), lp.ravel(), ps
 
 
