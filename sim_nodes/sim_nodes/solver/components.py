@@ -190,9 +190,13 @@ CUSHION_FILE = "cushion.file"
 CUSHION_FILE_FORMAT = "rigtwin-cushion/1"
 
 
+FOAM_FILE_LAW = "low_density_foam"  # a fit-cushion file's cushion section of that law says so
+
+
 def cushion_file_values(path: str) -> dict:
-    """The QLV keys of a cushion parameter file (``rigtwin fit-cushion``'s ``cushion.yaml``: its
-    ``cushion`` section is the law at the seat contact area)."""
+    """The law keys of a cushion parameter file (``rigtwin fit-cushion``'s ``cushion.yaml``: its
+    ``cushion`` section is the law at the seat contact area): the QLV keys, or with ``law:
+    low_density_foam`` that law's keys (and ``law`` itself)."""
     try:
         data = load_yaml_file(Path(path), ScenarioError, "a cushion file")
     except ScenarioError as err:
@@ -201,6 +205,11 @@ def cushion_file_values(path: str) -> dict:
         raise ScenarioError(f"{CUSHION_FILE}: {path} is not a {CUSHION_FILE_FORMAT} cushion file")
     try:
         c = data["cushion"]
+        if isinstance(c, Mapping) and c.get("law") == FOAM_FILE_LAW:
+            from sim_nodes.solver.laws import LOW_DENSITY_FOAM_KEYS
+
+            return {"law": FOAM_FILE_LAW, **{k: c[k] for k in LOW_DENSITY_FOAM_KEYS
+                                             if k != "gap_m"}}
         e, p = c["elastic"], c["prony"]
         return {"thickness_m": c["thickness_m"], "exponential_a_n": e["exponential_a_n"],
                 "exponential_b_per_m": e["exponential_b_per_m"],
@@ -213,22 +222,43 @@ def cushion_file_values(path: str) -> dict:
 
 def apply_cushion_file(data: dict, path: Any) -> None:
     """Put the law of a cushion parameter file into ``data``'s cushion: the ``cushion``
-    component's QLV form (VDT), else the one QLV element of family ``cushion`` (drop rig).  The
-    scenario keeps its own bottoming stiffness (the file describes the foam, not its stop)."""
+    component's QLV form (VDT; its low-density-foam form for a low-density-foam file), else the
+    one QLV or low-density-foam element of family ``cushion`` (drop rig), which takes the file's
+    law.  The scenario keeps its own bottoming stiffness (the file describes the foam, not its
+    stop)."""
     if not isinstance(path, str):
         raise ScenarioError(f"{CUSHION_FILE}: expected a file path, got {path!r}")
     values = cushion_file_values(path)
+    foam = values.pop("law", None) == FOAM_FILE_LAW
     cushion = data.get("cushion")
     if isinstance(cushion, dict):
+        if foam:
+            cushion["form"] = "low-density-foam"
+            own = cushion.get("low_density_foam") or {}
+            cushion["low_density_foam"] = {**values, **{
+                k: own[k] for k in ("bottoming_stiffness_npm",) if k in own}}
+            return
         cushion["form"] = "qlv"
         cushion.setdefault("qlv", {}).update(values)
         return
     elements = data.get("elements")
     targets = [n for n, e in (elements.items() if isinstance(elements, dict) else ())
-               if isinstance(e, dict) and e.get("family") == "cushion" and e.get("law") == "qlv"]
+               if isinstance(e, dict) and e.get("family") == "cushion"
+               and e.get("law") in ("qlv", FOAM_FILE_LAW)]
     if len(targets) != 1:
-        raise ScenarioError(f"{CUSHION_FILE}: the scenario has no single QLV cushion to take it")
-    elements[targets[0]].update(values)
+        raise ScenarioError(f"{CUSHION_FILE}: the scenario has no single QLV or low-density-foam "
+                            f"cushion element to take it")
+    element = elements[targets[0]]
+    if foam:  # the element's law becomes the file's: its own law keys go, its ends stay
+        from sim_nodes.solver.laws import LAWS
+
+        for key in LAWS[element["law"]].keys:
+            if key not in ("gap_m", "bottoming_stiffness_npm"):
+                element.pop(key, None)
+        element["law"] = FOAM_FILE_LAW
+        element.setdefault("bottoming_stiffness_npm", values["bottoming_stiffness_npm"])
+        values = {k: v for k, v in values.items() if k != "bottoming_stiffness_npm"}
+    element.update(values)
 
 
 def expand(checked: Mapping) -> tuple[dict, dict, dict, dict]:

@@ -1,4 +1,5 @@
-"""``rigtwin fit-cushion``: QLV and regression-polynomial fits of cushion component tests."""
+"""``rigtwin fit-cushion``: QLV (or LS-DYNA low-density foam) and regression-polynomial fits of
+cushion component tests."""
 from __future__ import annotations
 
 import argparse
@@ -7,7 +8,8 @@ from pathlib import Path
 from msgs_py.errors import InputError
 
 NAME = "fit-cushion"
-HELP = "fit a QLV law and a regression polynomial to cushion component tests (CSV)"
+HELP = ("fit a QLV law (or LS-DYNA's low-density foam) and a regression polynomial to cushion "
+        "component tests (CSV)")
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -22,9 +24,20 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--seat-area-m2", type=float, default=None,
                    help="seat contact area, m²: forces are scaled specimen → seat by the area "
                         "ratio (default: no scaling)")
-    p.add_argument("--law", choices=("exponential", "polynomial"), default="exponential",
-                   help="elastic law Fe(δ), both with densification (default exponential)")
+    p.add_argument("--law", choices=("exponential", "polynomial", "low-density-foam"),
+                   default="exponential",
+                   help="QLV with the elastic law Fe(δ) exponential or polynomial, both with "
+                        "densification (default exponential); or LS-DYNA's low-density foam "
+                        "(MAT_057: tabulated loading curve, hysteretic unloading, rate damping)")
     p.add_argument("--terms", type=int, default=2, help="Prony terms of G(t) (default 2)")
+    p.add_argument("--density-kgpm3", type=float, default=None,
+                   help="foam density, kg/m³ (low-density-foam: it scales the rate damping)")
+    p.add_argument("--knots", type=int, default=None,
+                   help="low-density-foam: stresses of the loading curve, at equal strain steps "
+                        "up to the largest strain tested (default 8)")
+    p.add_argument("--solid-thickness-m", type=float, default=None,
+                   help="low-density-foam: the compacted foam's thickness, m (default 10 %% of "
+                        "--thickness-m, assumed)")
     p.add_argument("--cover", type=Path, default=None,
                    help="a cover's parameter file (from an earlier fit-cushion): the written "
                         "law is the cover on this foam, two layers in series")
@@ -39,18 +52,25 @@ def _positive(value: float | None, what: str) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    import yaml
-
-    from rig_nodes.cli.text import print_json
     from rig_nodes.core.design import cushion as cu
-    from rig_nodes.core.io.atomic import atomic_directory, atomic_write_text, ensure_new_output
-    from rig_nodes.report.cushion_plots import plot_cushion_test
+    from rig_nodes.core.io.atomic import ensure_new_output
 
     _positive(args.thickness_m, "--thickness-m")
     _positive(args.area_m2, "--area-m2")
     _positive(args.seat_area_m2, "--seat-area-m2")
     if not 1 <= args.terms <= 6:
         raise InputError(f"--terms must be 1..6, got {args.terms}")
+    foam = args.law == "low-density-foam"
+    _positive(args.density_kgpm3, "--density-kgpm3")
+    _positive(args.solid_thickness_m, "--solid-thickness-m")
+    if foam and args.density_kgpm3 is None:
+        raise InputError("--law low-density-foam needs --density-kgpm3 (the foam's density)")
+    if foam and args.cover:
+        raise InputError("--cover takes a QLV foam: a cover on a low-density foam is not "
+                         "modelled")
+    if not foam and (args.knots or args.density_kgpm3 or args.solid_thickness_m):
+        raise InputError("--density-kgpm3, --knots and --solid-thickness-m are "
+                         "--law low-density-foam's")
     ensure_new_output(args.out)
     names = [p.stem for p in list(args.data) + list(args.validate)]
     if len(set(names)) != len(names):
@@ -61,20 +81,44 @@ def run(args: argparse.Namespace) -> int:
     area = args.area_m2 or cu.INDENTER_AREA_M2
     scale = (args.seat_area_m2 / area) if args.seat_area_m2 else 1.0
 
-    fit = cu.fit_qlv(tests, args.thickness_m, args.law, args.terms)
     regression = cu.fit_regression(tests)
-    rows = []
-    predictions = []
-    for test in tests + held_out:
-        qlv = fit.law.force(test.t, test.delta)
-        reg = regression.force(test.delta, test.rate)
-        predictions.append((qlv, reg))
-        rows.append({"test": test.name, "role": "fit" if test in tests else "held out",
-                     "kind": test.kind, "samples": int(test.t.size),
-                     "peak_force_n": float(test.force.max()),
-                     "peak_deflection_m": float(test.delta.max()),
-                     "qlv": cu.goodness(test, qlv).to_dict(),
-                     "regression": cu.goodness(test, reg).to_dict()})
+    if foam:
+        from rig_nodes.core.design import foam as fo
+
+        fit = fo.fit_low_density_foam(tests, args.thickness_m, area, args.density_kgpm3,
+                                      args.knots or fo.DEFAULT_KNOTS, args.solid_thickness_m)
+        rows, predictions = _rated(tests, held_out, fit.force, regression, "low_density_foam")
+        seat_area = float(args.seat_area_m2 or area)
+        document = {
+            "format": cu.FILE_FORMAT,
+            "description": f"cushion fitted by rigtwin fit-cushion to {len(tests)} component "
+                           f"tests",
+            "law": fo.LAW_TEXT,
+            "usage": "the cushion section is the seat-level low_density_foam law: a scenario "
+                     "takes it as --set cushion.file=PATH (the VDT cushion's low-density-foam "
+                     "form, the drop rig's cushion element)",
+            "contact_area_m2": seat_area, "indenter_area_m2": float(area),
+            "area_scale": float(scale),
+            "cushion": {"law": "low_density_foam", **fit.scaled(seat_area)},
+            "specimen": {"law": "low_density_foam", **fit.section},
+            "regression": {**regression.to_dict(), "at": "specimen (indenter area)"},
+            "fit": {"law": "low-density-foam", "knots": len(fit.section["curve_stress_pa"]),
+                    "given": {k: fit.section[k] for k in ("density_kgpm3", "solid_thickness_m",
+                                                          "bottoming_stiffness_npm")},
+                    "weighting": "each test alike (residual / peak force / sqrt(samples))",
+                    "tests": rows},
+        }
+        sec = fit.section
+        headline = (f"low-density foam (MAT_057) at the indenter: {len(sec['curve_stress_pa'])} "
+                    f"knots to strain {sec['curve_strain_max']:.3f}, stresses "
+                    f"{', '.join(f'{v / 1e3:.4g}' for v in sec['curve_stress_pa'])} kPa; HU "
+                    f"{sec['hysteretic_unloading']:.4f}, SHAPE {sec['unloading_shape']:.4g}, "
+                    f"DAMP {sec['damping']:.4f}")
+        return _written(args, document, tests + held_out, predictions, rows,
+                        "low_density_foam", "MAT_057", headline, scale)
+    fit = cu.fit_qlv(tests, args.thickness_m, args.law, args.terms)
+    rows, predictions = _rated(tests, held_out, lambda test: fit.law.force(test.t, test.delta),
+                               regression, "qlv")
     seat_law = fit.law.scaled(scale)
     if cover is not None:
         seat_law = cu.series_law(cover, seat_law, n_terms=args.terms)
@@ -96,35 +140,67 @@ def run(args: argparse.Namespace) -> int:
                 "weighting": "each test alike (residual / peak force / sqrt(samples))",
                 "tests": rows},
     }
+    law = fit.law
+    headline = (f"QLV ({args.law}, {args.terms} Prony terms) at the indenter: "
+                f"A {law.elastic.exponential_a_n:.4g} N, B {law.elastic.exponential_b_per_m:.4g} "
+                f"/m, c {', '.join(f'{c:.4g}' for c in law.elastic.polynomial_coefficients)}, "
+                f"D {law.elastic.densification_n:.4g} N; g_inf {law.prony.g_inf:.4f}, "
+                + ", ".join(f"g{i + 1} {g:.4f} tau{i + 1} {t * 1e3:.3g} ms" for i, (g, t) in
+                            enumerate(zip(law.prony.weights, law.prony.tau_s, strict=True))))
+    return _written(args, document, tests + held_out, predictions, rows, "qlv", "QLV", headline,
+                    scale)
+
+
+def _rated(tests: list, held_out: list, predict, regression, key: str) -> tuple[list, list]:
+    """Each test's row (goodness of the law under ``key`` and of the regression) and the two
+    predictions."""
+    from rig_nodes.core.design import cushion as cu
+
+    rows, predictions = [], []
+    for test in tests + held_out:
+        law, reg = predict(test), regression.force(test.delta, test.rate)
+        predictions.append((law, reg))
+        rows.append({"test": test.name, "role": "fit" if test in tests else "held out",
+                     "kind": test.kind, "samples": int(test.t.size),
+                     "peak_force_n": float(test.force.max()),
+                     "peak_deflection_m": float(test.delta.max()),
+                     key: cu.goodness(test, law).to_dict(),
+                     "regression": cu.goodness(test, reg).to_dict()})
+    return rows, predictions
+
+
+def _written(args: argparse.Namespace, document: dict, tests: list, predictions: list,
+             rows: list, key: str, label: str, headline: str, scale: float) -> int:
+    """Write ``cushion.yaml``, the plots and ``fit.json`` (all or nothing) and print."""
+    import yaml
+
+    from rig_nodes.cli.text import print_json
+    from rig_nodes.core.io.atomic import atomic_directory, atomic_write_text
+    from rig_nodes.report.cushion_plots import plot_cushion_test
+    from rig_nodes.report.json_report import write_json
+
     with atomic_directory(args.out) as tmp:
         atomic_write_text(tmp / "cushion.yaml", yaml.safe_dump(document, sort_keys=False,
                                                                width=100))
         plots = tmp / "plots"
         plots.mkdir()
-        for test, (qlv, reg), row in zip(tests + held_out, predictions, rows, strict=True):
+        for test, (law, reg), row in zip(tests, predictions, rows, strict=True):
             plot_cushion_test(plots / f"{test.name}.png", test.name, test.t, test.delta,
-                              test.force, qlv, reg,
-                              f"({row['role']}, {test.kind}; QLV R² {row['qlv']['r2']:.4f})")
-        from rig_nodes.report.json_report import write_json
-
+                              test.force, law, reg,
+                              f"({row['role']}, {test.kind}; {label} R² {row[key]['r2']:.4f})",
+                              law_label=label)
         write_json(tmp / "fit.json", {"cushion_file": "cushion.yaml", **document})
     if args.json:
         print_json({"out": str(args.out), "cushion": document["cushion"],
                     "specimen": document["specimen"], "tests": rows})
-    else:
-        law = fit.law
-        print(f"QLV ({args.law}, {args.terms} Prony terms) at the indenter: "
-              f"A {law.elastic.exponential_a_n:.4g} N, B {law.elastic.exponential_b_per_m:.4g} /m, "
-              f"c {', '.join(f'{c:.4g}' for c in law.elastic.polynomial_coefficients)}, "
-              f"D {law.elastic.densification_n:.4g} N; g_inf {law.prony.g_inf:.4f}, "
-              + ", ".join(f"g{i + 1} {g:.4f} tau{i + 1} {t * 1e3:.3g} ms" for i, (g, t) in
-                          enumerate(zip(law.prony.weights, law.prony.tau_s, strict=True))))
-        print(f"{'test':<24}{'role':<10}{'kind':<9}{'QLV R²':>9}{'NRMSE':>8}{'ISO R':>7}"
-              f"{'poly R²':>9}{'NRMSE':>8}")
-        for r in rows:
-            q, g = r["qlv"], r["regression"]
-            iso = "-" if q["iso18571_r"] is None else f"{q['iso18571_r']:.3f}"
-            print(f"{r['test']:<24}{r['role']:<10}{r['kind']:<9}{q['r2']:>9.4f}{q['nrmse']:>8.4f}{iso:>7}"
-                  f"{g['r2']:>9.4f}{g['nrmse']:>8.4f}")
-        print(f"wrote {args.out / 'cushion.yaml'} (contact area scale {scale:.4g})")
+        return 0
+    print(headline)
+    print(f"{'test':<24}{'role':<10}{'kind':<9}{label + ' R²':>10}{'NRMSE':>8}{'ISO R':>7}"
+          f"{'poly R²':>9}{'NRMSE':>8}")
+    for r in rows:
+        q, g = r[key], r["regression"]
+        iso = "-" if q["iso18571_r"] is None else f"{q['iso18571_r']:.3f}"
+        print(f"{r['test']:<24}{r['role']:<10}{r['kind']:<9}{q['r2']:>10.4f}{q['nrmse']:>8.4f}"
+              f"{iso:>7}{g['r2']:>9.4f}{g['nrmse']:>8.4f}")
+    print(f"wrote {args.out / 'cushion.yaml'} (contact area scale {scale:.4g})")
     return 0
