@@ -89,25 +89,13 @@ def run(args: argparse.Namespace) -> int:
                                       args.knots or fo.DEFAULT_KNOTS, args.solid_thickness_m)
         rows, predictions = _rated(tests, held_out, fit.force, regression, "low_density_foam")
         seat_area = float(args.seat_area_m2 or area)
-        document = {
-            "format": cu.FILE_FORMAT,
-            "description": f"cushion fitted by rigtwin fit-cushion to {len(tests)} component "
-                           f"tests",
-            "law": fo.LAW_TEXT,
-            "usage": "the cushion section is the seat-level low_density_foam law: a scenario "
-                     "takes it as --set cushion.file=PATH (the VDT cushion's low-density-foam "
-                     "form, the drop rig's cushion element)",
-            "contact_area_m2": seat_area, "indenter_area_m2": float(area),
-            "area_scale": float(scale),
-            "cushion": {"law": "low_density_foam", **fit.scaled(seat_area)},
-            "specimen": {"law": "low_density_foam", **fit.section},
-            "regression": {**regression.to_dict(), "at": "specimen (indenter area)"},
-            "fit": {"law": "low-density-foam", "knots": len(fit.section["curve_stress_pa"]),
-                    "given": {k: fit.section[k] for k in ("density_kgpm3", "solid_thickness_m",
-                                                          "bottoming_stiffness_npm")},
-                    "weighting": "each test alike (residual / peak force / sqrt(samples))",
-                    "tests": rows},
-        }
+        document = _document(
+            args, tests, area, scale, regression, rows, fo.LAW_TEXT, "low_density_foam",
+            "low-density-foam", {"law": "low_density_foam", **fit.scaled(seat_area)},
+            {"law": "low_density_foam", **fit.section},
+            {"law": "low-density-foam", "knots": len(fit.section["curve_stress_pa"]),
+             "given": {k: fit.section[k] for k in ("density_kgpm3", "solid_thickness_m",
+                                                   "bottoming_stiffness_npm")}})
         sec = fit.section
         headline = (f"low-density foam (MAT_057) at the indenter: {len(sec['curve_stress_pa'])} "
                     f"knots to strain {sec['curve_strain_max']:.3f}, stresses "
@@ -122,24 +110,10 @@ def run(args: argparse.Namespace) -> int:
     seat_law = fit.law.scaled(scale)
     if cover is not None:
         seat_law = cu.series_law(cover, seat_law, n_terms=args.terms)
-    document = {
-        "format": cu.FILE_FORMAT,
-        "description": f"cushion fitted by rigtwin fit-cushion to {len(tests)} component tests"
-                       + (" (cover on foam, two layers in series)" if cover else ""),
-        "law": cu.LAW_TEXT,
-        "usage": "the cushion section is the seat-level QLV law: a scenario takes it as "
-                 "--set cushion.file=PATH (the VDT cushion's qlv form, the drop rig's cushion "
-                 "element)",
-        "contact_area_m2": float(args.seat_area_m2 or area),
-        "indenter_area_m2": float(area),
-        "area_scale": float(scale),
-        "cushion": cu.law_mapping(seat_law),
-        "specimen": cu.law_mapping(fit.law),
-        "regression": {**regression.to_dict(), "at": "specimen (indenter area)"},
-        "fit": {"elastic_law": args.law, "prony_terms": args.terms,
-                "weighting": "each test alike (residual / peak force / sqrt(samples))",
-                "tests": rows},
-    }
+    document = _document(args, tests, area, scale, regression, rows, cu.LAW_TEXT, "QLV", "qlv",
+                         cu.law_mapping(seat_law), cu.law_mapping(fit.law),
+                         {"elastic_law": args.law, "prony_terms": args.terms},
+                         " (cover on foam, two layers in series)" if cover else "")
     law = fit.law
     headline = (f"QLV ({args.law}, {args.terms} Prony terms) at the indenter: "
                 f"A {law.elastic.exponential_a_n:.4g} N, B {law.elastic.exponential_b_per_m:.4g} "
@@ -149,6 +123,32 @@ def run(args: argparse.Namespace) -> int:
                             enumerate(zip(law.prony.weights, law.prony.tau_s, strict=True))))
     return _written(args, document, tests + held_out, predictions, rows, "qlv", "QLV", headline,
                     scale)
+
+
+def _document(args: argparse.Namespace, tests: list, area: float, scale: float, regression,
+              rows: list, law_text: str, law: str, form: str, cushion: dict, specimen: dict,
+              fit: dict, note: str = "") -> dict:
+    """``cushion.yaml``'s document: the law ``law`` at the seat (``cushion``, the scenario's
+    cushion ``form``) and at the indenter (``specimen``), the regression, and ``fit``'s facts
+    with the weighting and each test's row."""
+    from rig_nodes.core.design import cushion as cu
+
+    return {
+        "format": cu.FILE_FORMAT,
+        "description": f"cushion fitted by rigtwin fit-cushion to {len(tests)} component tests"
+                       + note,
+        "law": law_text,
+        "usage": f"the cushion section is the seat-level {law} law: a scenario takes it as "
+                 f"--set cushion.file=PATH (the VDT cushion's {form} form, the drop rig's "
+                 f"cushion element)",
+        "contact_area_m2": float(args.seat_area_m2 or area),
+        "indenter_area_m2": float(area),
+        "area_scale": float(scale),
+        "cushion": cushion,
+        "specimen": specimen,
+        "regression": {**regression.to_dict(), "at": "specimen (indenter area)"},
+        "fit": {**fit, "weighting": cu.WEIGHTING, "tests": rows},
+    }
 
 
 def _rated(tests: list, held_out: list, predict, regression, key: str) -> tuple[list, list]:
@@ -195,12 +195,13 @@ def _written(args: argparse.Namespace, document: dict, tests: list, predictions:
                     "specimen": document["specimen"], "tests": rows})
         return 0
     print(headline)
-    print(f"{'test':<24}{'role':<10}{'kind':<9}{label + ' R²':>10}{'NRMSE':>8}{'ISO R':>7}"
+    width = max(9, len(label) + 4)  # the law's R² column, its name and a margin
+    print(f"{'test':<24}{'role':<10}{'kind':<9}{label + ' R²':>{width}}{'NRMSE':>8}{'ISO R':>7}"
           f"{'poly R²':>9}{'NRMSE':>8}")
     for r in rows:
         q, g = r[key], r["regression"]
         iso = "-" if q["iso18571_r"] is None else f"{q['iso18571_r']:.3f}"
-        print(f"{r['test']:<24}{r['role']:<10}{r['kind']:<9}{q['r2']:>10.4f}{q['nrmse']:>8.4f}"
-              f"{iso:>7}{g['r2']:>9.4f}{g['nrmse']:>8.4f}")
+        print(f"{r['test']:<24}{r['role']:<10}{r['kind']:<9}{q['r2']:>{width}.4f}"
+              f"{q['nrmse']:>8.4f}{iso:>7}{g['r2']:>9.4f}{g['nrmse']:>8.4f}")
     print(f"wrote {args.out / 'cushion.yaml'} (contact area scale {scale:.4g})")
     return 0

@@ -206,6 +206,15 @@ def _law_of(x: np.ndarray, family: str, thickness: float, n_terms: int,
     return QlvLaw(elastic, Prony(g_inf, weights, taus))
 
 
+WEIGHTING = "each test alike (residual / peak force / sqrt(samples))"
+
+
+def fit_weights(tests: Sequence[CushionTest]) -> list[float]:
+    """The residual weight of each test in a fit (:data:`WEIGHTING`): every test counts alike,
+    whatever its force and length."""
+    return [1.0 / (np.max(np.abs(t.force)) * math.sqrt(t.t.size)) for t in tests]
+
+
 def fit_qlv(tests: Sequence[CushionTest], thickness_m: float, family: str = "exponential",
             n_terms: int = 2, strain_cap: float = 0.95, starts: int = 3) -> QlvFit:
     """Fit Fe and the Prony series to every test at once (each weighted by its peak force and
@@ -214,7 +223,7 @@ def fit_qlv(tests: Sequence[CushionTest], thickness_m: float, family: str = "exp
         raise CushionDataError(f"unknown elastic law {family!r} (exponential or polynomial)")
     if n_terms < 1:
         raise CushionDataError("the Prony series needs at least one term")
-    weights = [1.0 / (np.max(np.abs(t.force)) * math.sqrt(t.t.size)) for t in tests]
+    weights = fit_weights(tests)
     slowest = min(tests, key=lambda t: np.max(np.abs(t.rate)))
     dmax = max(float(np.max(t.delta)) for t in tests)
     fmax = float(np.max(slowest.force))

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import least_squares
 
-from rig_nodes.core.design.cushion import CushionDataError, CushionTest
+from rig_nodes.core.design.cushion import CushionDataError, CushionTest, fit_weights
 
 LAW_TEXT = (
     "LS-DYNA MAT_LOW_DENSITY_FOAM (MAT_057) at a contact area: e = d / thickness_m; loading: the "
@@ -87,7 +87,7 @@ def fit_low_density_foam(tests: Sequence[CushionTest], thickness_m: float, area_
             "curve_strain_max": float(strain_max), "density_kgpm3": float(density_kgpm3),
             "solid_thickness_m": float(solid), "bottoming_stiffness_npm":
                 float(bottoming_stiffness_npm), "gap_m": 0.0}
-    weights = [1.0 / (np.max(np.abs(t.force)) * np.sqrt(t.t.size)) for t in tests]
+    weights = fit_weights(tests)
 
     def residuals(x: np.ndarray) -> np.ndarray:
         section = _section(x, base, knots)
