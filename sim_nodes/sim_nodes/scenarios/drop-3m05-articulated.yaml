@@ -480,7 +480,7 @@ sensors:
 record:
   fs_hz: 12500.0            # published: DAQ at 12.5 kHz
   substeps: 2  # assumed: 25 kHz solver step for the structure (carriage, ground, subfloor columns; at 12.5 kHz the carriage's raw acceleration peak is 8 % off 8 substeps')
-  subcycles: 2  # assumed: the occupant and seat step at 12.5 kHz, every second structure step (their peaks within 2.3 % of 8 substeps')
+  subcycles: 2  # assumed: the occupant and seat step at 12.5 kHz, every second structure step (their peaks within 1.9 % of 8 substeps')
   pretrigger_s: 0.05        # assumed: 50 ms before first ground contact
   duration_s: 0.6  # assumed: 600 ms after first ground contact, the floor at rest on its columns where the residual strokes are read (at 300 ms it is still lifted by the rebound)
   settle_s: 1.0  # assumed: the longest static settling under belt pretension before release; it ends where the seated dummy is static (the kernel's tolerance), ~0.5 s

@@ -129,16 +129,17 @@ SETTLE_S = 1.0
 # Two solver steps per DAQ sample, as drop-3m05, for the rig's 1-D structure: at one (80 us)
 # the carriage's raw acceleration on its 2e8 N/m ground is 8.4 % off 8 substeps' (the issue
 # allows 5 %).  The occupant and the seat (the planar elements and the 1-D elements on a planar
-# body) converge at one step per sample (lumbar 0.7 %, pelvis 2.3 % off 8 substeps at one
-# subcycle), so they step once per sample (r-RESPA subcycling, record.subcycles): the run
-# evaluates the dummy 8126 times instead of 16 252.  Tests hold both
+# body) converge at one step per sample (with every element at it, lumbar 0.65 % and pelvis
+# 2.5 % off 8 substeps'), so they step once per sample (r-RESPA subcycling, record.subcycles;
+# lumbar 0.7 % and pelvis 1.9 % off 8 substeps' at the same subcycles): the run evaluates the
+# dummy 8126 times instead of 16 252.  Tests hold both
 SUBSTEPS = 2
 SUBSTEPS_NOTE = ("assumed: 25 kHz solver step for the structure (carriage, ground, subfloor "
                  "columns; at 12.5 kHz the carriage's raw acceleration peak is 8 % off 8 "
                  "substeps')")
 SUBCYCLES = 2
 SUBCYCLES_NOTE = ("assumed: the occupant and seat step at 12.5 kHz, every second structure "
-                  "step (their peaks within 2.3 % of 8 substeps')")
+                  "step (their peaks within 1.9 % of 8 substeps')")
 # The absorber as the study's LS-DYNA model builds it: a perfectly elastic-plastic beam, which
 # yields pulling as it does pushing.  drop-3m05's crush law only pushes: the bucket, unloaded
 # at the end of its stroke, climbed its tracks ~20 mm above its start with the rebounding
